@@ -11,6 +11,7 @@ pub mod longterm;
 pub mod output;
 pub mod profile;
 pub mod report;
+pub mod study;
 pub mod track;
 pub mod vehicle;
 pub mod wear;

@@ -77,6 +77,20 @@ pub fn write_csv(
     header: &[&str],
     rows: impl IntoIterator<Item = Vec<f64>>,
 ) -> Result<(), OutputError> {
+    write_csv_text(
+        path,
+        header,
+        rows.into_iter()
+            .map(|r| r.iter().map(f64::to_string).collect()),
+    )
+}
+
+/// Writes a CSV table of text cells (a header and rows), atomically.
+pub fn write_csv_text(
+    path: &Path,
+    header: &[&str],
+    rows: impl IntoIterator<Item = Vec<String>>,
+) -> Result<(), OutputError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let ser = |e: csv::Error| OutputError::Serialize {
         path: path.to_path_buf(),
@@ -84,8 +98,7 @@ pub fn write_csv(
     };
     w.write_record(header).map_err(ser)?;
     for row in rows {
-        w.write_record(row.iter().map(|v| v.to_string()))
-            .map_err(ser)?;
+        w.write_record(&row).map_err(ser)?;
     }
     let bytes = w.into_inner().map_err(|e| OutputError::Serialize {
         path: path.to_path_buf(),

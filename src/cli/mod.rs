@@ -7,6 +7,7 @@ mod profile;
 mod scenario_args;
 mod simulate;
 mod stability;
+mod study;
 mod track;
 mod wear;
 mod wear_law;
@@ -49,12 +50,30 @@ enum Command {
     /// Long-distance wheel wear (SPEC §7): closed loop or statistical methods, checkpoints,
     /// --resume; wear depth, worn profiles, evolution of conicity and gauge with distance.
     Wear(Box<wear::WearArgs>),
+    /// Run a what-if study (a TOML plan of wear runs) in parallel, sharded and resumable, and
+    /// write its report (index.html, index.md, figures, tables). Without FILE: the built-in
+    /// default study (reports/quick.toml). `study merge DIR...` joins the shards of a study.
+    Study(Box<study::StudyArgs>),
+    /// Regenerate a study's report from its stored results (no recomputation).
+    Report(study::ReportArgs),
 }
 
 /// Parses the command line, runs the command, reports errors on stderr with a non-zero exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
+    let result = run_command(cli.command);
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Runs one parsed command.
+fn run_command(command: Command) -> anyhow::Result<()> {
+    match command {
         Command::Profile(a) => profile::run(a),
         Command::Contact(a) => contact::run(a),
         Command::Track(a) => track::run(a),
@@ -64,12 +83,13 @@ pub fn main() -> ExitCode {
         Command::Geometry(a) => geometry::run(a),
         Command::WearLaw(a) => wear_law::run(a),
         Command::Wear(a) => wear::run(*a),
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::FAILURE
-        }
+        Command::Study(a) => study::run(*a),
+        Command::Report(a) => study::report(a),
     }
+}
+
+/// Runs a command given as words (`["geometry", "--out", …]`), as the study's setup stage does.
+pub(crate) fn run_words(words: &[&str]) -> anyhow::Result<()> {
+    let cli = Cli::try_parse_from(std::iter::once("wheelwear").chain(words.iter().copied()))?;
+    run_command(cli.command)
 }

@@ -192,7 +192,7 @@ fn scenario(s: &Settings) -> anyhow::Result<Scenario> {
     }
 }
 
-fn options(s: &Settings, track_length_m: f64) -> anyhow::Result<LongtermOptions> {
+pub(crate) fn options(s: &Settings, track_length_m: f64) -> anyhow::Result<LongtermOptions> {
     let method = Method::from_name(s.method.as_deref().unwrap_or("closed-loop"))?;
     let step = match (s.multiplier, s.max_depth_step_mm, method) {
         (Some(m), _, _) => Step::Multiplier { laps: m },
@@ -252,12 +252,105 @@ fn bar(len_m: f64, quiet: bool) -> indicatif::ProgressBar {
     pb
 }
 
+/// How a case ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CaseEnd {
+    /// The distance was reached and the results written.
+    Finished,
+    /// Stopped after the asked number of updates; the checkpoint continues it.
+    Stopped {
+        /// Distance done (m).
+        distance_m: f64,
+    },
+}
+
+/// Runs (or continues, when `DIR/checkpoint` holds one and `resume` is set) one wear case into
+/// `out`: checkpoint after every update, results and figures at the end. `progress(done_m,
+/// total_m, message)` is called during the run.
+pub fn run_case(
+    settings: &Settings,
+    out: &Path,
+    resume: bool,
+    stop_after_updates: Option<u64>,
+    progress: &(dyn Fn(f64, f64, &str) + Sync),
+) -> anyhow::Result<CaseEnd> {
+    let start = std::time::Instant::now();
+    let state = if resume && out.join("checkpoint").join("settings.json").exists() {
+        Some(RunState::load(out)?)
+    } else {
+        None
+    };
+    let sc = scenario(settings)?;
+    let vehicle = sc.model.name.clone();
+    let track_name = sc.track.name().to_string();
+    let mut run = match state {
+        Some(st) => WearRun::resume(sc, st)?,
+        None => {
+            let o = options(settings, sc.track.length_m())?;
+            let r = WearRun::new(sc, o)?;
+            write_atomic(
+                &out.join("checkpoint").join("settings.json"),
+                &serde_json::to_vec_pretty(settings)?,
+            )?;
+            r.state().save(out)?;
+            r
+        }
+    };
+    let o = run.state().options.clone();
+    let mut updates = 0u64;
+    loop {
+        let st = run.state();
+        if st.finished() {
+            break;
+        }
+        if stop_after_updates.is_some_and(|n| updates >= n) {
+            return Ok(CaseEnd::Stopped {
+                distance_m: st.distance_m(),
+            });
+        }
+        updates += 1;
+        let done = st.distance_m();
+        let lap = st.lap_m;
+        let last = st.evolution.last().map_or(0.0, |r| {
+            r.wheels
+                .iter()
+                .flat_map(|p| p.iter().map(|w| w.max_depth_m))
+                .fold(0.0, f64::max)
+        });
+        let msg = format!(
+            "{} it {} · {:.1}/{:.1} km · max depth {:.4} mm",
+            o.method.name(),
+            st.iteration + 1,
+            done * 1e-3,
+            o.distance_m * 1e-3,
+            last * 1e3
+        );
+        progress(done, o.distance_m, &msg);
+        let step = run.step(&mut |f| progress(done + f * lap, o.distance_m, &msg));
+        if let Err(e) = step {
+            anyhow::bail!(
+                "{e} (last checkpoint kept in {}; continue with --resume)",
+                out.join("checkpoint").display()
+            );
+        }
+        run.state().save(out)?;
+    }
+    write_results(
+        out,
+        &run,
+        settings,
+        &vehicle,
+        &track_name,
+        start.elapsed().as_secs_f64(),
+    )?;
+    Ok(CaseEnd::Finished)
+}
+
 /// `wheelwear wear`.
 pub fn run(a: WearArgs) -> anyhow::Result<()> {
-    let start = std::time::Instant::now();
     let default_case =
         a.config.is_none() && a.resume.is_none() && a.settings == Settings::default();
-    let (settings, out, state) = match &a.resume {
+    let (settings, out) = match &a.resume {
         Some(dir) => {
             anyhow::ensure!(
                 a.config.is_none() && a.settings == Settings::default(),
@@ -266,11 +359,11 @@ pub fn run(a: WearArgs) -> anyhow::Result<()> {
             let text = std::fs::read(dir.join("checkpoint").join("settings.json"))
                 .with_context(|| format!("{} holds no checkpoint", dir.display()))?;
             let s: Settings = serde_json::from_slice(&text)?;
-            (
-                s,
-                a.out.clone().unwrap_or(dir.clone()),
-                Some(RunState::load(dir)?),
-            )
+            let out = a.out.clone().unwrap_or(dir.clone());
+            if out != *dir {
+                copy_checkpoint(dir, &out)?;
+            }
+            (s, out)
         }
         None => {
             let base = match &a.config {
@@ -285,101 +378,83 @@ pub fn run(a: WearArgs) -> anyhow::Result<()> {
                 .out
                 .clone()
                 .context("--out DIR is required (or --resume DIR)")?;
-            (s, out, None)
+            if out.join("checkpoint").exists() {
+                std::fs::remove_dir_all(out.join("checkpoint"))
+                    .with_context(|| format!("clearing the old checkpoint in {}", out.display()))?;
+            }
+            (s, out)
         }
     };
-    let sc = scenario(&settings)?;
-    let vehicle = sc.model.name.clone();
-    let track_name = sc.track.name().to_string();
-    let inclination_rad = sc.track.rail_inclination_rad();
-    let mut run = match state {
-        Some(st) => WearRun::resume(sc, st)?,
-        None => {
-            let o = options(&settings, sc.track.length_m())?;
-            let r = WearRun::new(sc, o)?;
-            write_atomic(
-                &out.join("checkpoint").join("settings.json"),
-                &serde_json::to_vec_pretty(&settings)?,
-            )?;
-            r.state().save(&out)?;
-            r
-        }
-    };
-    let o = run.state().options.clone();
     if default_case {
+        let sc = scenario(&settings)?;
+        let o = options(&settings, sc.track.length_m())?;
         println!(
-            "default case: {vehicle} on {track_name}, {} m/s, rail inclination 1:{:.0}, {}, \
+            "default case: {} on {}, {} m/s, rail inclination 1:{:.0}, {}, \
              adaptive step ≤ {DEFAULT_STEP_MM} mm, {DEFAULT_CASE_KM} km (give --distance-km etc. to change)",
+            sc.model.name,
+            sc.track.name(),
             o.speed_mps,
-            1.0 / inclination_rad.tan(),
+            1.0 / sc.track.rail_inclination_rad().tan(),
             o.method.name()
         );
     }
-    let pb = bar(o.distance_m, a.quiet);
-    let mut updates = 0u64;
-    loop {
-        let st = run.state();
-        if st.finished() {
-            break;
+    let pb = bar(1.0, a.quiet);
+    let progress = |done: f64, total: f64, msg: &str| {
+        pb.set_length(total.max(1.0) as u64);
+        pb.set_position(done as u64);
+        pb.set_message(msg.to_string());
+    };
+    let end = run_case(
+        &settings,
+        &out,
+        a.resume.is_some(),
+        a.stop_after_updates,
+        &progress,
+    );
+    let end = match end {
+        Ok(e) => e,
+        Err(e) => {
+            pb.abandon();
+            return Err(e);
         }
-        if a.stop_after_updates.is_some_and(|n| updates >= n) {
-            pb.finish_and_clear();
+    };
+    pb.finish_and_clear();
+    match end {
+        CaseEnd::Stopped { distance_m } => println!(
+            "stopped after {} updates at {:.3} km as asked; continue with --resume {}",
+            a.stop_after_updates.unwrap_or(0),
+            distance_m * 1e-3,
+            out.display()
+        ),
+        CaseEnd::Finished => {
+            let st = RunState::load(&out)?;
+            let last = st.evolution.last().context("no evolution row")?;
             println!(
-                "stopped after {updates} updates at {:.3} km as asked; continue with --resume {}",
+                "{}: {:.1} km in {} updates, {:.1} s; max depth {:.4} / {:.4} mm (leading left / right) -> {}",
+                st.options.method.name(),
                 st.distance_m() * 1e-3,
+                st.iteration,
+                st.wall_s,
+                last.wheels[0][0].max_depth_m * 1e3,
+                last.wheels[0][1].max_depth_m * 1e3,
                 out.display()
             );
-            return Ok(());
         }
-        updates += 1;
-        let done = st.distance_m();
-        let lap = st.lap_m;
-        let last = st.evolution.last().map_or(0.0, |r| {
-            r.wheels
-                .iter()
-                .flat_map(|p| p.iter().map(|w| w.max_depth_m))
-                .fold(0.0, f64::max)
-        });
-        pb.set_message(format!(
-            "{} it {} · {:.1}/{:.1} km · max depth {:.4} mm",
-            o.method.name(),
-            st.iteration + 1,
-            done * 1e-3,
-            o.distance_m * 1e-3,
-            last * 1e3
-        ));
-        let step = run.step(&mut |f| pb.set_position((done + f * lap) as u64));
-        if let Err(e) = step {
-            pb.abandon();
-            anyhow::bail!(
-                "{e} (last checkpoint kept in {}; continue with --resume)",
-                out.join("checkpoint").display()
-            );
-        }
-        run.state().save(&out)?;
-        pb.set_position(run.state().distance_m() as u64);
     }
-    pb.finish_and_clear();
-    write_results(
-        &out,
-        &run,
-        &settings,
-        &vehicle,
-        &track_name,
-        start.elapsed().as_secs_f64(),
-    )?;
-    let st = run.state();
-    let last = st.evolution.last().expect("initial row");
-    println!(
-        "{}: {:.1} km in {} updates, {:.1} s; max depth {:.4} / {:.4} mm (leading left / right) -> {}",
-        o.method.name(),
-        st.distance_m() * 1e-3,
-        st.iteration,
-        st.wall_s,
-        last.wheels[0][0].max_depth_m * 1e3,
-        last.wheels[0][1].max_depth_m * 1e3,
-        out.display()
-    );
+    Ok(())
+}
+
+/// Copies `from/checkpoint` to `to/checkpoint` (resume into another directory).
+fn copy_checkpoint(from: &Path, to: &Path) -> anyhow::Result<()> {
+    let src = from.join("checkpoint");
+    let dst = to.join("checkpoint");
+    std::fs::create_dir_all(&dst)?;
+    for e in std::fs::read_dir(&src)? {
+        let e = e?;
+        if e.file_type()?.is_file() {
+            std::fs::copy(e.path(), dst.join(e.file_name()))?;
+        }
+    }
     Ok(())
 }
 

@@ -5,6 +5,7 @@
 //! - `wear_left.csv`, `wear_right.csv` (leading wheelset; `wear_ws{n}_{side}.csv` for the
 //!   others): `y_mm,depth_mm`, total normal depth removed on the initial profile's points;
 //! - `profile_left.csv`, `profile_right.csv` (`profile_ws{n}_{side}.csv`): the worn profiles;
+//! - `profile_new_left.csv`, … : the profiles the run started from;
 //! - `evolution.csv`: one row per update;
 //! - `classes.csv` (methods I–IV): class, wheelset, Y range and representative Y, count.
 
@@ -83,6 +84,11 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
             .map_err(io)?;
             write_atomic(&dir.join(stem("profile", w, side)), cur.to_csv().as_bytes())
                 .map_err(io)?;
+            write_atomic(
+                &dir.join(stem("profile_new", w, side)),
+                run.initial_profiles()[w][side].to_csv().as_bytes(),
+            )
+            .map_err(io)?;
             let g0 = run.initial_profiles()[w][side].wheel_gauge();
             let g = cur.wheel_gauge();
             per_wheel.push(json!({

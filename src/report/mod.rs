@@ -1,5 +1,7 @@
 //! Reports: figures drawn with plotters to PNG and SVG (no system libraries), and the report index.
 
 pub mod figure;
+pub mod study;
+pub mod study_figures;
 
 pub use figure::{Figure, FigureError, Heatmap, Panel, Series, Style, save};

@@ -1,0 +1,423 @@
+//! `wheelwear study [FILE] [--jobs N] [--shard K/N] [--resume] [--out DIR]`, `wheelwear study
+//! merge DIR...` and `wheelwear report DIR`: a study's runs in parallel (rayon, one run per core
+//! by default, each a `wheelwear wear` case with its own checkpoint in `DIR/runs/<id>/`), a setup
+//! stage writing the reference figures (profiles, geometry for 1:20 and 1:40, a contact patch, the
+//! wear law) into `DIR/static/`, and the report (`index.html`, `index.md`, figures, tables).
+
+use super::wear::{CaseEnd, Settings, options, run_case};
+use anyhow::Context;
+use clap::{Args, Subcommand};
+use rayon::prelude::*;
+use serde_json::json;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use wheelwear::output::write_atomic;
+use wheelwear::study::{Plan, RunSpec, in_shard, parse_shard, parse_study};
+
+/// The built-in default study (the README's main job).
+const DEFAULT_STUDY: &str = include_str!("../../reports/quick.toml");
+
+/// Arguments of `wheelwear study`.
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct StudyArgs {
+    #[command(subcommand)]
+    command: Option<StudyCommand>,
+    /// Study file (TOML) [default: the built-in reports/quick.toml].
+    file: Option<PathBuf>,
+    /// Runs at the same time [default: one per core].
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Run only every N-th run starting at K (1-based), e.g. `--shard 2/4` on node 2 of 4.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Keep finished runs and continue interrupted ones from their checkpoints.
+    #[arg(long)]
+    resume: bool,
+    /// Output folder [default: reports/out/<study name>].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// No progress display.
+    #[arg(long)]
+    quiet: bool,
+    /// Stop every run after this many profile updates (checkpoints kept; continue with --resume).
+    #[arg(long, value_name = "N", hide = true)]
+    stop_after_updates: Option<u64>,
+}
+
+#[derive(Debug, Subcommand)]
+enum StudyCommand {
+    /// Join the results of a study's shards (same study file) into one report.
+    Merge {
+        /// Output folders of the shards.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Folder of the joined report [default: the first DIR].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// Arguments of `wheelwear report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Output folder of a study.
+    dir: PathBuf,
+}
+
+/// A run's settings as a canonical string (and their validation).
+fn canonical(t: &toml::Table) -> Result<String, String> {
+    let s: Settings = toml::Value::Table(t.clone())
+        .try_into()
+        .map_err(|e: toml::de::Error| e.to_string())?;
+    options(&s, 1000.0).map_err(|e| format!("{e:#}"))?;
+    serde_json::to_string(&s).map_err(|e| e.to_string())
+}
+
+fn settings(spec: &RunSpec) -> anyhow::Result<Settings> {
+    Ok(toml::Value::Table(spec.settings.clone()).try_into()?)
+}
+
+fn run_dir(out: &Path, spec: &RunSpec) -> PathBuf {
+    out.join("runs").join(&spec.id)
+}
+
+/// The reference figures of the report (cheap: ~0.5 s).
+fn setup_stage(out: &Path) -> anyhow::Result<()> {
+    let st = out.join("static");
+    let p = |d: &str| st.join(d).display().to_string();
+    let words: Vec<Vec<String>> = vec![
+        vec!["profile".into(), "s1002".into(), "--out".into(), p("s1002")],
+        vec![
+            "profile".into(),
+            "uic60".into(),
+            "--inclination".into(),
+            "1:40".into(),
+            "--out".into(),
+            p("uic60"),
+        ],
+        vec![
+            "geometry".into(),
+            "--inclination".into(),
+            "1:20,1:40".into(),
+            "--out".into(),
+            p("geometry"),
+        ],
+        // A tread contact at the static wheel load of a 20 t axle with moderate creepages.
+        vec![
+            "contact".into(),
+            "--load-n".into(),
+            "98066".into(),
+            "--rolling-radius-m".into(),
+            "0.46".into(),
+            "--xi".into(),
+            "0.0005".into(),
+            "--eta".into(),
+            "0.001".into(),
+            "--phi-per-m".into(),
+            "0.05".into(),
+            "--wear".into(),
+            "--out".into(),
+            p("contact"),
+        ],
+        vec!["wear-law".into(), "--out".into(), p("wear-law")],
+    ];
+    for w in words {
+        let w: Vec<&str> = w.iter().map(String::as_str).collect();
+        super::run_words(&w).with_context(|| format!("setup stage: wheelwear {}", w.join(" ")))?;
+    }
+    Ok(())
+}
+
+fn meta(
+    plan: &Plan,
+    source: &str,
+    jobs: usize,
+    shard: Option<(usize, usize)>,
+    wall_s: f64,
+) -> serde_json::Value {
+    json!({
+        "study": plan.name,
+        "study file": source,
+        "wheelwear": env!("CARGO_PKG_VERSION"),
+        "jobs": jobs,
+        "shard": shard.map_or("all".to_string(), |(k, n)| format!("{k}/{n}")),
+        "cores": std::thread::available_parallelism().map_or(1, |n| n.get()),
+        "wall time of the last invocation (s)": (wall_s * 10.0).round() / 10.0,
+    })
+}
+
+/// `wheelwear study`.
+pub fn run(a: StudyArgs) -> anyhow::Result<()> {
+    if let Some(StudyCommand::Merge { dirs, out }) = a.command {
+        return merge(&dirs, out);
+    }
+    let start = std::time::Instant::now();
+    let (text, source) = match &a.file {
+        Some(f) => (
+            std::fs::read_to_string(f)
+                .with_context(|| format!("cannot read study {}", f.display()))?,
+            f.display().to_string(),
+        ),
+        None => (
+            DEFAULT_STUDY.to_string(),
+            "built-in default (reports/quick.toml)".to_string(),
+        ),
+    };
+    let plan = parse_study(&text, &canonical).with_context(|| format!("study {source}"))?;
+    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    let jobs = a
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    anyhow::ensure!(jobs >= 1, "--jobs must be at least 1");
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("reports/out").join(&plan.name));
+    let plan_path = out.join("plan.json");
+    if a.resume && plan_path.exists() {
+        let old: Plan = serde_json::from_slice(&std::fs::read(&plan_path)?)
+            .with_context(|| format!("reading {}", plan_path.display()))?;
+        anyhow::ensure!(
+            old == plan,
+            "{} holds another plan than {source}: run without --resume (or use another --out)",
+            out.display()
+        );
+    }
+    write_atomic(&out.join("study.toml"), text.as_bytes())?;
+    wheelwear::output::write_json(&plan_path, &plan)?;
+    let mine: Vec<&RunSpec> = plan
+        .runs
+        .iter()
+        .filter(|r| shard.is_none_or(|s| in_shard(r.index, s)))
+        .collect();
+    if !(a.resume
+        && out
+            .join("static")
+            .join("wear-law")
+            .join("wear_law.png")
+            .exists())
+    {
+        setup_stage(&out)?;
+    }
+    let todo: Vec<&RunSpec> = mine
+        .iter()
+        .copied()
+        .filter(|r| !(a.resume && run_dir(&out, r).join("summary.json").exists()))
+        .collect();
+    if !a.resume {
+        for r in &todo {
+            let d = run_dir(&out, r);
+            if d.exists() {
+                std::fs::remove_dir_all(&d).with_context(|| format!("clearing {}", d.display()))?;
+            }
+        }
+    }
+    let skipped = mine.len() - todo.len();
+    let show = !a.quiet && std::io::stderr().is_terminal();
+    if !a.quiet {
+        println!(
+            "study {}: {} runs in the plan, {} in this shard, {} to run ({skipped} finished kept), {jobs} at a time -> {}",
+            plan.name,
+            plan.runs.len(),
+            mine.len(),
+            todo.len(),
+            out.display()
+        );
+    }
+    let multi = indicatif::MultiProgress::new();
+    if !show {
+        multi.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let overall = multi.add(indicatif::ProgressBar::new(todo.len() as u64));
+    overall.set_style(
+        indicatif::ProgressStyle::with_template(
+            "study {pos}/{len} runs [{bar:30}] {elapsed} ETA {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let failures = Mutex::new(Vec::new());
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
+    pool.install(|| {
+        todo.par_iter().for_each(|spec| {
+            let t0 = std::time::Instant::now();
+            let pb = multi.insert_before(&overall, indicatif::ProgressBar::new(1));
+            pb.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{prefix:28!} [{bar:25}] {percent:>3}% {msg}",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            pb.set_prefix(spec.label.clone());
+            let progress = |done: f64, total: f64, msg: &str| {
+                pb.set_length(total.max(1.0) as u64);
+                pb.set_position(done as u64);
+                pb.set_message(msg.to_string());
+            };
+            let dir = run_dir(&out, spec);
+            let result = settings(spec)
+                .and_then(|s| run_case(&s, &dir, a.resume, a.stop_after_updates, &progress));
+            pb.finish_and_clear();
+            multi.remove(&pb);
+            overall.inc(1);
+            let line = match &result {
+                Ok(CaseEnd::Finished) => {
+                    format!(
+                        "  done    {} ({:.1} s)",
+                        spec.id,
+                        t0.elapsed().as_secs_f64()
+                    )
+                }
+                Ok(CaseEnd::Stopped { distance_m }) => format!(
+                    "  stopped {} at {:.1} km as asked (checkpoint kept)",
+                    spec.id,
+                    distance_m * 1e-3
+                ),
+                Err(e) => {
+                    let msg = format!("{e:#}");
+                    let _ = write_atomic(&dir.join("error.txt"), msg.as_bytes());
+                    if let Ok(mut f) = failures.lock() {
+                        f.push(format!("{}: {msg}", spec.id));
+                    }
+                    format!("  FAILED  {}: {msg}", spec.id)
+                }
+            };
+            if show {
+                let _ = multi.println(line);
+            } else if !a.quiet {
+                println!("{line}");
+            }
+        });
+    });
+    overall.finish_and_clear();
+    let outcome = wheelwear::report::study::write_study_report(
+        &out,
+        &plan,
+        &text,
+        &meta(&plan, &source, jobs, shard, start.elapsed().as_secs_f64()),
+    )?;
+    if !a.quiet {
+        println!(
+            "report: {} ({} figures; {} runs missing{}) in {:.1} s",
+            out.join("index.html").display(),
+            outcome.figures.len(),
+            outcome.missing.len(),
+            if shard.is_some() && !outcome.missing.is_empty() {
+                " — in other shards or stopped: join them with `wheelwear study merge`"
+            } else {
+                ""
+            },
+            start.elapsed().as_secs_f64()
+        );
+    }
+    let failures = failures.into_inner().unwrap_or_default();
+    anyhow::ensure!(
+        failures.is_empty(),
+        "{} runs failed (the report lists them):\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    Ok(())
+}
+
+/// Reads a study folder's plan and study file.
+fn read_study(dir: &Path) -> anyhow::Result<(Plan, String)> {
+    let p = dir.join("plan.json");
+    let plan: Plan = serde_json::from_slice(
+        &std::fs::read(&p)
+            .with_context(|| format!("{} is not a study folder (no plan.json)", dir.display()))?,
+    )
+    .with_context(|| format!("reading {}", p.display()))?;
+    let text = std::fs::read_to_string(dir.join("study.toml")).unwrap_or_default();
+    Ok((plan, text))
+}
+
+/// The meta block of an earlier report, if any.
+fn old_meta(dir: &Path) -> serde_json::Value {
+    std::fs::read(dir.join("report.json"))
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .and_then(|v| v.get("meta").cloned())
+        .unwrap_or_else(|| json!({}))
+}
+
+fn copy_dir(from: &Path, to: &Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(to)?;
+    for e in std::fs::read_dir(from)? {
+        let e = e?;
+        let target = to.join(e.file_name());
+        if e.file_type()?.is_dir() {
+            copy_dir(&e.path(), &target)?;
+        } else {
+            std::fs::copy(e.path(), &target)?;
+        }
+    }
+    Ok(())
+}
+
+/// `wheelwear study merge DIR... [--out OUT]`.
+fn merge(dirs: &[PathBuf], out: Option<PathBuf>) -> anyhow::Result<()> {
+    let (plan, text) = read_study(&dirs[0])?;
+    let out = out.unwrap_or_else(|| dirs[0].clone());
+    for d in dirs {
+        let (p, _) = read_study(d)?;
+        anyhow::ensure!(
+            p == plan,
+            "{} holds another study than {}: only shards of one study merge",
+            d.display(),
+            dirs[0].display()
+        );
+    }
+    let mut found = 0;
+    for d in dirs {
+        if *d == out {
+            continue;
+        }
+        for r in &plan.runs {
+            let (from, to) = (run_dir(d, r), run_dir(&out, r));
+            if from.join("summary.json").exists() && !to.join("summary.json").exists() {
+                if to.exists() {
+                    std::fs::remove_dir_all(&to)?;
+                }
+                copy_dir(&from, &to)?;
+                found += 1;
+            }
+        }
+        if d.join("static").exists() && !out.join("static").exists() {
+            copy_dir(&d.join("static"), &out.join("static"))?;
+        }
+    }
+    write_atomic(&out.join("study.toml"), text.as_bytes())?;
+    wheelwear::output::write_json(&out.join("plan.json"), &plan)?;
+    let mut m = old_meta(&dirs[0]);
+    if let Some(o) = m.as_object_mut() {
+        o.insert(
+            "shard".into(),
+            json!(format!("merged from {} folders", dirs.len())),
+        );
+    }
+    let outcome = wheelwear::report::study::write_study_report(&out, &plan, &text, &m)?;
+    println!(
+        "merged {found} runs from {} folders -> {} ({} runs missing)",
+        dirs.len(),
+        out.join("index.html").display(),
+        outcome.missing.len()
+    );
+    Ok(())
+}
+
+/// `wheelwear report DIR`.
+pub fn report(a: ReportArgs) -> anyhow::Result<()> {
+    let (plan, text) = read_study(&a.dir)?;
+    let outcome =
+        wheelwear::report::study::write_study_report(&a.dir, &plan, &text, &old_meta(&a.dir))?;
+    println!(
+        "report: {} ({} figures, {} runs missing, {} failed)",
+        a.dir.join("index.html").display(),
+        outcome.figures.len(),
+        outcome.missing.len(),
+        outcome.failed.len()
+    );
+    Ok(())
+}

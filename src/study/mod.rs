@@ -1,0 +1,32 @@
+//! Studies: a study file (TOML) of what-if comparisons expanded into a plan of wear runs
+//! ([`plan`]), the runs' stored results read back ([`results`]) and compared (SPEC §7's
+//! `Error% = (Σ_j D_m,j − Σ_j D_ref,j) / Σ_j D_ref,j × 100` over the profile grid, maximum depth per
+//! wheel, wall time). Running the plan (in parallel, sharded, resumable) is the command line's
+//! `wheelwear study`; the report is [`crate::report::study`].
+
+pub mod plan;
+pub mod results;
+
+pub use plan::{
+    GroupPlan, Member, Plan, ReportSelection, RunSpec, in_shard, parse_shard, parse_study,
+};
+pub use results::{RunResult, WheelCurve, error_percent, load_run};
+
+/// What can go wrong with a study.
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    /// The study file is malformed (the message names the group, run and key).
+    #[error("study file: {0}")]
+    File(String),
+    /// `--shard` is not `K/N` with 1 ≤ K ≤ N.
+    #[error("--shard must be K/N with 1 ≤ K ≤ N, got `{0}`")]
+    Shard(String),
+    /// A stored result cannot be read.
+    #[error("run results in {path}: {message}")]
+    Results {
+        /// The run folder or file.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
+}
