@@ -212,13 +212,13 @@ pub fn write_study_report(
                 "Evolution of max depth, conicity, Sd, Sh and qR with distance",
             );
         }
-        if sel.figure("trend") {
-            if let Some(stem) = figs::trend(&fig_dir, g, &drawn)? {
-                push(
-                    stem,
-                    "Max depth, Error% and wall time against the varied quantity",
-                );
-            }
+        if sel.figure("trend")
+            && let Some(stem) = figs::trend(&fig_dir, g, &drawn)?
+        {
+            push(
+                stem,
+                "Max depth, Error% and wall time against the varied quantity",
+            );
         }
         let mut tables = Vec::new();
         if sel.table("error") {
@@ -236,7 +236,7 @@ pub fn write_study_report(
                     "worn_area_1R_mm2",
                     "wall_s",
                 ],
-                rows.into_iter(),
+                rows,
             )?;
             tables.push((
                 "Worn-area error against the reference (SPEC §7 Error%), maximum depth, wall time"
@@ -364,7 +364,7 @@ pub fn write_study_report(
                 "flange_thickness_1L_mm_final",
                 "flange_thickness_1R_mm_final",
             ],
-            run_rows.into_iter(),
+            run_rows,
         )?;
         tables.push(("All runs".to_string(), "tables/runs.csv".to_string()));
     }
@@ -380,7 +380,7 @@ pub fn write_study_report(
         write_csv(
             &dir.join("tables/max_depth.csv"),
             &h,
-            depth_rows.into_iter(),
+            depth_rows,
         )?;
         tables.push((
             "Maximum wear depth per wheel".to_string(),
@@ -398,7 +398,7 @@ pub fn write_study_report(
                 "wall_s",
                 "wall_s_per_1000_km",
             ],
-            timing_rows.into_iter(),
+            timing_rows,
         )?;
         tables.push((
             "Wall time per run (one core each)".to_string(),
