@@ -204,7 +204,7 @@ pub fn parse_study(
                 let index = plan.runs.len();
                 plan.runs.push(RunSpec {
                     index,
-                    id: format!("{index:03}-{}", slug(label)),
+                    id: format!("{index:03}-{}", slug(&format!("{} {label}", g.name))),
                     label: label.to_string(),
                     settings,
                 });
