@@ -5,6 +5,7 @@
 pub mod contact_table;
 pub mod history;
 pub mod kinematics;
+pub mod lenoir;
 pub mod scenario;
 pub mod simulate;
 pub mod stability;

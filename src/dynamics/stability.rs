@@ -69,13 +69,29 @@ impl WickensWheelset {
     }
 }
 
-/// Largest real part of the eigenvalues of a square matrix.
-pub fn max_real_part(a: &DMatrix<f64>) -> f64 {
-    a.complex_eigenvalues()
-        .iter()
-        .map(|c| c.re)
-        .fold(f64::NEG_INFINITY, f64::max)
+/// Eigenvalues of a square matrix; None if the QR iteration does not converge. The matrix is
+/// balanced first (Parlett–Reinsch: a similarity transform, same eigenvalues): the vehicle
+/// Jacobians mix rows of very different scale (mm-sized positions, dimensionless friction
+/// states, 1e4 1/s creep rates), on which nalgebra's unbalanced Schur iteration can cycle
+/// without end.
+pub fn eigenvalues(a: &DMatrix<f64>) -> Option<Vec<nalgebra::Complex<f64>>> {
+    let mut b = a.clone();
+    nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
+    let n = b.nrows();
+    nalgebra::linalg::Schur::try_new(b, f64::EPSILON, 1000 * n.max(1))
+        .map(|s| s.complex_eigenvalues().iter().copied().collect())
 }
+
+/// Largest real part of the eigenvalues of a square matrix; NaN if they cannot be computed.
+pub fn max_real_part(a: &DMatrix<f64>) -> f64 {
+    eigenvalues(a).map_or(f64::NAN, |e| {
+        e.iter().map(|c| c.re).fold(f64::NEG_INFINITY, f64::max)
+    })
+}
+
+/// Eigenvalues of modulus below this (1/s) are neutral modes, not motion: every stuck friction
+/// slider adds one (any slider position is an equilibrium while it sticks).
+pub const NEUTRAL_EIGENVALUE_1_PER_S: f64 = 1e-6;
 
 /// The lowest speed in `speeds` (increasing) at which `growth(V) > 0`, refined by bisection
 /// between the last stable and the first unstable speed to `tol_mps`; None if stable everywhere.
@@ -149,7 +165,12 @@ pub fn linear_growth_rate(
         })
         .collect();
     let j = jacobian(n, &x0, &mut |x, dx| sys.rhs(x, 0.0, dx), &steps);
-    Ok(max_real_part(&j))
+    Ok(eigenvalues(&j).map_or(f64::NAN, |e| {
+        e.iter()
+            .filter(|c| c.norm() >= NEUTRAL_EIGENVALUE_1_PER_S)
+            .map(|c| c.re)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }))
 }
 
 #[cfg(test)]

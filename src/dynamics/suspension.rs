@@ -6,17 +6,52 @@
 //! roll + (cant(s_b) − cant(s_P)).
 //! - `Linear`: F_B = −K u − C u̇ − preload·ẑ.
 //! - `Y25Axlebox`: nested coil springs with a bilinear vertical characteristic (inner springs
-//!   engage beyond a compression), linear parallel stiffness (link pendulum / spring shear) in x
-//!   and y, and Lenoir-link friction bounded by μ_L × the vertical spring force as smoothed
-//!   Coulomb friction F = −μ_L F_z tanh(u̇ / v0) (regularisation velocity v0; |F| < μ_L F_z
-//!   always), plus a lateral bump stop beyond the clearance.
-//! - `CentreBowl`: a stiff pivot (x, y, z), a yaw friction torque of the flat plate
-//!   −μ Q r_eff tanh(ψ̇_rel / ψ̇0) plus the constant-contact side bearers' friction
-//!   −2 μ_sb P_sb b_sb tanh(ψ̇_rel / ψ̇0), and the side bearers' roll stiffness 2 k_sb b_sb².
+//!   engage beyond a compression), linear parallel stiffness (spring shear, link pendulum) in x
+//!   and y, and in parallel with it the Lenoir link: per direction x, y, z a stick spring in
+//!   series with a Coulomb slider bounded by μ_L,k × the vertical spring force, as the
+//!   regularised elasto-plastic element of `dynamics::lenoir` (one internal state each), plus a
+//!   lateral bump stop beyond the clearance. The link presses the friction shoe on the
+//!   axlebox's vertical face, so the friction also damps the vertical spring motion — the
+//!   Y25's only vertical damping (SPEC §6 names x and y; without z the laden body's bounce and
+//!   pitch on the springs are undamped).
+//! - `CentreBowl`: a stiff pivot (x, y, z); in yaw the flat plate's and constant-contact side
+//!   bearers' friction as one elasto-plastic element bounded by μ Q r_eff + 2 μ_sb P_sb b_sb
+//!   (Q the bowl's current vertical load); the side bearers' roll stiffness 2 k_sb b_sb².
 
+use super::lenoir::{ElastoPlastic, FrictionOutput};
 use crate::track::TrackPoint;
-use crate::vehicle::model::Y25Axlebox;
+use crate::vehicle::model::{CentreBowl, Y25Axlebox};
 use crate::vehicle::{Element, Law, Model, NDOF};
+
+/// Loads of one element and the rates of its friction states.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ElementLoad {
+    /// Force on body B at the point, element frame (N).
+    pub force_n: [f64; 3],
+    /// Moment on body B, element frame (N·m).
+    pub moment_nm: [f64; 3],
+    /// Rates of the element's friction states (1/s); unused slots 0.
+    pub state_rate: [f64; 3],
+    /// Friction forces (x, y, z) or torque (yaw, slot 0) the element transmits (N, N·m), with
+    /// the sign of the elastic deflection (the element acts with −force on B).
+    pub friction: [f64; 3],
+    /// Elastic friction forces before the safety clamp (N, N·m).
+    pub friction_elastic: [f64; 3],
+    /// Current friction bounds μ × normal load (N, N·m).
+    pub friction_bound: [f64; 3],
+}
+
+/// Most friction states of one element.
+pub const MAX_FRICTION_STATES: usize = 3;
+
+/// Number of friction states of a law (x, y, z for an axlebox, yaw for a bowl).
+pub fn friction_states(law: &Law) -> usize {
+    match law {
+        Law::Linear { .. } => 0,
+        Law::Y25Axlebox(_) => 3,
+        Law::CentreBowl(_) => 1,
+    }
+}
 
 /// Motion of a body at a point, in the point's local track frame.
 struct PointMotion {
@@ -71,7 +106,7 @@ fn point_motion(
     }
 }
 
-/// Force (N) and moment (N·m) on body B of element `e` at its point, element frame.
+/// Loads of element `e` on body B at its point (element frame) for friction states `q`.
 #[allow(clippy::too_many_arguments)]
 pub fn element_load(
     e: &Element,
@@ -82,7 +117,8 @@ pub fn element_load(
     tp: &[TrackPoint],
     tpp: &TrackPoint,
     v: f64,
-) -> ([f64; 3], [f64; 3]) {
+    q: [f64; 3],
+) -> ElementLoad {
     let pb = point_motion(m, e.b, e.point_m, pose, vel, tp, tpp, v);
     let pa = a.map(|a| point_motion(m, a, e.point_m, pose, vel, tp, tpp, v));
     let zero = PointMotion {
@@ -100,40 +136,85 @@ pub fn element_load(
             stiffness_n_per_m: k,
             damping_n_s_per_m: c,
             preload_n,
-        } => (
-            [
+        } => ElementLoad {
+            force_n: [
                 -k[0] * u[0] - c[0] * w[0],
                 -k[1] * u[1] - c[1] * w[1],
                 -k[2] * u[2] - c[2] * w[2] - preload_n,
             ],
-            [0.0; 3],
+            ..ElementLoad::default()
+        },
+        Law::Y25Axlebox(p) => axlebox_load(p, u, w, q),
+        Law::CentreBowl(p) => bowl_load(
+            p,
+            u,
+            w,
+            pb.yaw_rate - pa.yaw_rate,
+            pb.roll - pa.roll,
+            pb.roll_rate - pa.roll_rate,
+            q[0],
         ),
-        Law::Y25Axlebox(p) => (axlebox_force(p, u, w), [0.0; 3]),
-        Law::CentreBowl(p) => {
-            let k = p.stiffness_n_per_m;
-            let c = p.damping_n_s_per_m;
-            let f = [
-                -k[0] * u[0] - c[0] * w[0],
-                -k[1] * u[1] - c[1] * w[1],
-                -k[2] * u[2] - c[2] * w[2] - p.preload_n,
-            ];
-            let q = (-f[2]).max(0.0);
-            let yaw_rate = pb.yaw_rate - pa.yaw_rate;
-            let smooth = (yaw_rate / p.friction_rate_rad_s).tanh();
-            let torque = -(p.friction_coefficient * q * p.friction_radius_m
-                + 2.0
-                    * p.side_bearer_friction
-                    * p.side_bearer_preload_n
-                    * p.side_bearer_semi_spacing_m)
-                * smooth;
-            let b2 = p.side_bearer_semi_spacing_m * p.side_bearer_semi_spacing_m;
-            let roll_rel = pb.roll - pa.roll;
-            let roll_moment = -2.0
-                * b2
-                * (p.side_bearer_stiffness_n_per_m * roll_rel
-                    + p.side_bearer_damping_n_s_per_m * (pb.roll_rate - pa.roll_rate));
-            (f, [roll_moment, 0.0, torque])
-        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn bowl_load(
+    p: &CentreBowl,
+    u: [f64; 3],
+    w: [f64; 3],
+    yaw_rate: f64,
+    roll: f64,
+    roll_rate: f64,
+    q: f64,
+) -> ElementLoad {
+    let k = p.stiffness_n_per_m;
+    let c = p.damping_n_s_per_m;
+    let f = [
+        -k[0] * u[0] - c[0] * w[0],
+        -k[1] * u[1] - c[1] * w[1],
+        -k[2] * u[2] - c[2] * w[2] - p.preload_n,
+    ];
+    let load = (-f[2]).max(0.0);
+    let load_rate = if load > 0.0 { -k[2] * w[2] } else { 0.0 };
+    let side =
+        2.0 * p.side_bearer_friction * p.side_bearer_preload_n * p.side_bearer_semi_spacing_m;
+    let bound = p.friction_coefficient * load * p.friction_radius_m + side;
+    let bound_rate = p.friction_coefficient * load_rate * p.friction_radius_m;
+    let out = bowl_law(p).eval(q, bound, bound_rate, yaw_rate);
+    let b2 = p.side_bearer_semi_spacing_m * p.side_bearer_semi_spacing_m;
+    let roll_moment = -2.0
+        * b2
+        * (p.side_bearer_stiffness_n_per_m * roll + p.side_bearer_damping_n_s_per_m * roll_rate);
+    ElementLoad {
+        force_n: f,
+        moment_nm: [roll_moment, 0.0, -out.force],
+        state_rate: [out.q_rate, 0.0, 0.0],
+        friction: [out.force, 0.0, 0.0],
+        friction_elastic: [out.elastic, 0.0, 0.0],
+        friction_bound: [bound, 0.0, 0.0],
+    }
+}
+
+/// The bowl's yaw friction element; its state is the torque over the static slip torque.
+pub fn bowl_law(p: &CentreBowl) -> ElastoPlastic {
+    let side =
+        2.0 * p.side_bearer_friction * p.side_bearer_preload_n * p.side_bearer_semi_spacing_m;
+    ElastoPlastic {
+        stiffness: p.yaw_stick_stiffness_n_m_per_rad,
+        exponent: p.slip_exponent,
+        smoothing: p.smoothing_rate_rad_s,
+        reference: (p.friction_coefficient * p.preload_n * p.friction_radius_m + side).max(1.0),
+    }
+}
+
+/// The axlebox's Lenoir element in direction k (0 x, 1 y, 2 z); its state is the friction force over
+/// the static spring load.
+pub fn lenoir_law(p: &Y25Axlebox, k: usize) -> ElastoPlastic {
+    ElastoPlastic {
+        stiffness: p.stick_stiffness_n_per_m[k],
+        exponent: p.slip_exponent,
+        smoothing: p.smoothing_velocity_mps,
+        reference: p.static_load_n.max(1.0),
     }
 }
 
@@ -150,56 +231,71 @@ pub fn nested_spring_force_n(p: &Y25Axlebox, compression_m: f64) -> f64 {
     }
 }
 
-/// Static compression (m) of the nested springs under `load_n`: the inverse characteristic.
-pub fn nested_spring_compression_m(p: &Y25Axlebox, load_n: f64) -> f64 {
-    let k1 = p.outer_stiffness_n_per_m;
-    let f_engage = k1 * p.inner_engage_compression_m;
-    if load_n <= f_engage {
-        load_n / k1
+/// Tangent stiffness (N/m) of the nested springs at `compression_m`.
+pub fn nested_spring_rate_n_per_m(p: &Y25Axlebox, compression_m: f64) -> f64 {
+    if compression_m <= 0.0 {
+        0.0
+    } else if compression_m <= p.inner_engage_compression_m {
+        p.outer_stiffness_n_per_m
     } else {
-        p.inner_engage_compression_m + (load_n - f_engage) / (k1 + p.inner_stiffness_n_per_m)
+        p.outer_stiffness_n_per_m + p.inner_stiffness_n_per_m
     }
 }
 
-/// Lenoir friction force (N) for relative velocity `w_mps` and spring force `fz_n` in direction k.
-pub fn lenoir_force_n(p: &Y25Axlebox, k: usize, w_mps: f64, fz_n: f64) -> f64 {
-    -p.lenoir_coefficient[k] * fz_n.max(0.0) * (w_mps / p.friction_velocity_mps).tanh()
-}
-
-fn axlebox_force(p: &Y25Axlebox, u: [f64; 3], w: [f64; 3]) -> [f64; 3] {
+fn axlebox_load(p: &Y25Axlebox, u: [f64; 3], w: [f64; 3], q: [f64; 3]) -> ElementLoad {
     // B (the wheelset) moving up relative to A (the frame) compresses the springs.
-    let fz = nested_spring_force_n(p, nested_spring_compression_m(p, p.static_load_n) + u[2]);
-    let mut f = [0.0; 3];
-    for k in 0..2 {
-        f[k] = -p.parallel_stiffness_n_per_m[k] * u[k] + lenoir_force_n(p, k, w[k], fz);
+    let c = p.static_compression_m + u[2];
+    let fz = nested_spring_force_n(p, c);
+    let fz_rate = nested_spring_rate_n_per_m(p, c) * w[2];
+    let mut out = ElementLoad::default();
+    for k in 0..3 {
+        let mu = p.lenoir_coefficient[k];
+        let fr: FrictionOutput = lenoir_law(p, k).eval(q[k], mu * fz, mu * fz_rate, w[k]);
+        let parallel = if k < 2 {
+            p.parallel_stiffness_n_per_m[k] * u[k]
+        } else {
+            0.0
+        };
+        out.force_n[k] = -parallel - fr.force;
+        out.state_rate[k] = fr.q_rate;
+        out.friction[k] = fr.force;
+        out.friction_elastic[k] = fr.elastic;
+        out.friction_bound[k] = mu * fz;
     }
     let excess = u[1].abs() - p.lateral_clearance_m;
     if excess > 0.0 {
-        f[1] -= u[1].signum() * p.bumpstop_stiffness_n_per_m * excess;
+        out.force_n[1] -= u[1].signum() * p.bumpstop_stiffness_n_per_m * excess;
     }
-    f[2] = -fz;
-    f
+    out.force_n[2] -= fz;
+    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::vehicle::y25_file::nested_spring_compression_m;
 
     fn axlebox() -> Y25Axlebox {
-        Y25Axlebox {
+        let mut p = Y25Axlebox {
             outer_stiffness_n_per_m: 0.9e6,
             inner_stiffness_n_per_m: 2.0e6,
             inner_engage_compression_m: 0.025,
-            lenoir_coefficient: [0.12, 0.12],
-            friction_velocity_mps: 0.01,
+            lenoir_coefficient: [0.12, 0.12, 0.1],
+            stick_stiffness_n_per_m: [5e6, 2.5e6, 2.5e6],
+            slip_exponent: 4.0,
+            smoothing_velocity_mps: 1e-5,
             parallel_stiffness_n_per_m: [1e6, 0.5e6],
             lateral_clearance_m: 0.01,
             bumpstop_stiffness_n_per_m: 5e7,
             static_load_n: 91e3,
-        }
+            static_compression_m: 0.0,
+        };
+        p.static_compression_m = nested_spring_compression_m(&p, p.static_load_n);
+        p
     }
 
-    /// The characteristic and its inverse agree on both branches (exact up to rounding).
+    /// The characteristic and its inverse agree on both branches (exact up to rounding), and
+    /// the tangent rate is the slope of the characteristic on each branch.
     #[test]
     fn bilinear_spring_inverse_matches_characteristic() {
         let p = axlebox();
@@ -211,14 +307,29 @@ mod tests {
         let k_lo = (nested_spring_force_n(&p, 0.02) - nested_spring_force_n(&p, 0.01)) / 0.01;
         let k_hi = (nested_spring_force_n(&p, 0.04) - nested_spring_force_n(&p, 0.03)) / 0.01;
         assert!((k_lo - 0.9e6).abs() < 1.0 && (k_hi - 2.9e6).abs() < 1.0);
+        assert_eq!(nested_spring_rate_n_per_m(&p, 0.015), 0.9e6);
+        assert_eq!(nested_spring_rate_n_per_m(&p, 0.035), 2.9e6);
     }
 
-    /// |Lenoir force| < μ_L × spring force for any velocity (tanh < 1).
+    /// At the static state the axlebox carries its static load and, in stick (q = 0), resists a
+    /// small horizontal displacement with parallel + stick stiffness (a spring, not a damper):
+    /// the rate of the friction state is k_stick·w/R exactly (|f| = 0 → no slip term but the
+    /// ε creep, which is 0 at f = 0).
     #[test]
-    fn lenoir_force_never_exceeds_mu_times_load() {
+    fn axlebox_in_stick_is_parallel_plus_stick_spring() {
         let p = axlebox();
-        for w in [-10.0, -0.1, -0.01, 0.0, 0.003, 0.05, 3.0] {
-            assert!(lenoir_force_n(&p, 0, w, 91e3).abs() <= 0.12 * 91e3);
-        }
+        let l = axlebox_load(&p, [0.0; 3], [0.0; 3], [0.0; 3]);
+        assert!((l.force_n[2] + p.static_load_n).abs() < 1e-6 * p.static_load_n);
+        let w = 0.01;
+        let l = axlebox_load(&p, [1e-4, 0.0, 0.0], [w, 0.0, 0.0], [0.0; 3]);
+        assert!((l.force_n[0] + p.parallel_stiffness_n_per_m[0] * 1e-4).abs() < 1e-9);
+        let expect = p.stick_stiffness_n_per_m[0] * w / p.static_load_n;
+        assert!((l.state_rate[0] - expect).abs() < 1e-12 * expect);
+        // The friction bound follows the current spring force: 2 mm more compression raises it
+        // by μ k1 × 2 mm (the nest is on the stiff branch at 91 kN).
+        let l2 = axlebox_load(&p, [0.0, 0.0, 2e-3], [0.0; 3], [0.0; 3]);
+        let dk = p.outer_stiffness_n_per_m + p.inner_stiffness_n_per_m;
+        let d = l2.friction_bound[0] - l.friction_bound[0];
+        assert!((d - 0.12 * dk * 2e-3).abs() < 1e-6, "{d}");
     }
 }

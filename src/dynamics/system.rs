@@ -15,7 +15,7 @@
 
 use super::contact_table::{ContactTable, DynSample};
 use super::kinematics::WheelsetMotion;
-use super::suspension::element_load;
+use super::suspension::{MAX_FRICTION_STATES, element_load, friction_states};
 use super::wheel_rail::{
     ContactFailure, ContactModel, ContactScratch, WheelResult, WheelsetLoads, solve_wheelset,
 };
@@ -35,6 +35,9 @@ pub struct Layout {
     pub nq: usize,
     /// Index of wheelset w's spin excess.
     pub spin: Vec<usize>,
+    /// `friction[e]`: state indices of element e's friction states (dimensionless: friction
+    /// force over a reference load, see `dynamics::lenoir`), after the spins.
+    pub friction: Vec<[Option<usize>; MAX_FRICTION_STATES]>,
     /// Total number of states.
     pub n: usize,
 }
@@ -56,11 +59,26 @@ impl Layout {
             })
             .collect();
         let spin = (0..model.wheelsets.len()).map(|w| 2 * nq + w).collect();
+        let mut n = 2 * nq + model.wheelsets.len();
+        let friction = model
+            .elements
+            .iter()
+            .map(|e| {
+                let k = friction_states(&e.law);
+                std::array::from_fn(|j| {
+                    (j < k).then(|| {
+                        n += 1;
+                        n - 1
+                    })
+                })
+            })
+            .collect();
         Self {
             pos,
             nq,
             spin,
-            n: 2 * nq + model.wheelsets.len(),
+            friction,
+            n,
         }
     }
 }
@@ -112,7 +130,18 @@ pub struct WheelsetState {
     pub geometry: DynSample,
     /// Solved wheels (left, right).
     pub wheels: [WheelResult; 2],
+    /// Lenoir friction of the (left, right) axlebox, (x, y, z), as transmitted (N); 0 without.
+    pub axlebox_friction_n: [[f64; 3]; 2],
+    /// Elastic Lenoir force before the safety clamp (N), same layout.
+    pub axlebox_friction_elastic_n: [[f64; 3]; 2],
+    /// Friction bound μ_L × spring force of the same (N).
+    pub axlebox_friction_bound_n: [[f64; 3]; 2],
 }
+
+/// Most bodies and elements a system takes (stack arrays in the right-hand side).
+pub const MAX_BODIES: usize = 16;
+/// Most suspension elements.
+pub const MAX_ELEMENTS: usize = 32;
 
 /// A vehicle on a track at a constant speed: the ODE and its scratch.
 pub struct System<'a> {
@@ -133,6 +162,11 @@ pub struct System<'a> {
     /// State layout.
     pub layout: Layout,
     static_wheel_load_n: Vec<f64>,
+    /// Per element: the body whose longitudinal position equals the element's (its track point
+    /// is the body's), else None (looked up per call).
+    element_track_body: Vec<Option<usize>>,
+    /// Per wheelset: element indices of its (left, right) axlebox.
+    axleboxes: Vec<[Option<usize>; 2]>,
     scratch: RefCell<Vec<ContactScratch>>,
     jv_scratch: RefCell<(Vec<f64>, Vec<f64>, Vec<f64>)>,
     counters: Cell<Counters>,
@@ -161,6 +195,28 @@ impl<'a> System<'a> {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let nstate = layout.n;
+        // The two model builders (suspended wheelset: 1 body, 2 elements; Y25: 7 and 10) stay
+        // far inside the stack arrays of the right-hand side.
+        debug_assert!(model.bodies.len() <= MAX_BODIES && model.elements.len() <= MAX_ELEMENTS);
+        let element_track_body = model
+            .elements
+            .iter()
+            .map(|e| model.bodies.iter().position(|b| b.x_m == e.point_m[0]))
+            .collect();
+        let axleboxes = model
+            .wheelsets
+            .iter()
+            .map(|ws| {
+                let find = |left: bool| {
+                    model.elements.iter().position(|e| {
+                        e.b == ws.body
+                            && matches!(e.law, crate::vehicle::Law::Y25Axlebox(_))
+                            && (e.point_m[1] > 0.0) == left
+                    })
+                };
+                [find(true), find(false)]
+            })
+            .collect();
         Ok(Self {
             model,
             track,
@@ -171,6 +227,8 @@ impl<'a> System<'a> {
             s0_m,
             layout,
             static_wheel_load_n,
+            element_track_body,
+            axleboxes,
             scratch: RefCell::new(scratch),
             jv_scratch: RefCell::new((vec![0.0; nstate], vec![0.0; nstate], vec![0.0; nstate])),
             counters: Cell::new(Counters::default()),
@@ -272,8 +330,8 @@ impl<'a> System<'a> {
         let g = GRAVITY_M_S2;
         let s = self.s_at(t);
         let nb = m.bodies.len();
-        // Stage 1–2: track and body kinematics. Fixed-size stack arrays for up to 16 bodies.
-        const MAXB: usize = 16;
+        // Stage 1–2: track and body kinematics. Fixed-size stack arrays.
+        const MAXB: usize = MAX_BODIES;
         let mut pose = [[0.0; NDOF]; MAXB];
         let mut vel = [[0.0; NDOF]; MAXB];
         let mut tp = [self.track.at(s); MAXB];
@@ -319,25 +377,29 @@ impl<'a> System<'a> {
             let rdd = v * v * (cl(&irr_p) - 2.0 * cl(&irr) + cl(&irr_m)) / (ds * ds);
             geo[b] = Some((sol, zdd, rdd, ydot_rel));
         }
-        // Stage 3: suspension forces.
-        for e in &m.elements {
+        // Stage 3: suspension forces and the rates of the friction states.
+        let mut friction = [[[0.0; MAX_FRICTION_STATES]; 3]; MAX_ELEMENTS];
+        for (ie, e) in m.elements.iter().enumerate().take(MAX_ELEMENTS) {
             let ta = match e.a {
                 Attach::Ground => None,
                 Attach::Body(a) => Some(a),
             };
-            let (f, mo) = element_load(
-                e,
-                m,
-                ta,
-                &pose,
-                &vel,
-                &tp,
-                &self.track.at(s + e.point_m[0]),
-                v,
-            );
-            apply(&mut gf, m, e.b, e.point_m, f, mo, 1.0);
+            let idx = l.friction[ie];
+            let q = idx.map(|i| i.map_or(0.0, |i| x[i]));
+            let tpp = match self.element_track_body[ie] {
+                Some(b) => tp[b],
+                None => self.track.at(s + e.point_m[0]),
+            };
+            let out = element_load(e, m, ta, &pose, &vel, &tp, &tpp, v, q);
+            for (j, i) in idx.iter().enumerate() {
+                if let Some(i) = i {
+                    dx[*i] = out.state_rate[j];
+                }
+            }
+            friction[ie] = [out.friction, out.friction_elastic, out.friction_bound];
+            apply(&mut gf, m, e.b, e.point_m, out.force_n, out.moment_nm, 1.0);
             if let Some(a) = ta {
-                apply(&mut gf, m, a, e.point_m, f, mo, -1.0);
+                apply(&mut gf, m, a, e.point_m, out.force_n, out.moment_nm, -1.0);
             }
         }
         // Gravity and centrifugal pseudo-forces; loads carried by the ground.
@@ -406,7 +468,15 @@ impl<'a> System<'a> {
                     gf[b][4] -= ws.spin_inertia_kg_m2 * spin * vel[b][2];
                     spin_acc[w] /= ws.spin_inertia_kg_m2;
                     if let Some(rec) = record.as_deref_mut() {
+                        let pick = |k: usize| {
+                            std::array::from_fn(|side| {
+                                self.axleboxes[w][side].map_or([0.0; 3], |ie| friction[ie][k])
+                            })
+                        };
                         rec.push(WheelsetState {
+                            axlebox_friction_n: pick(0),
+                            axlebox_friction_elastic_n: pick(1),
+                            axlebox_friction_bound_n: pick(2),
                             y_m: pose[b][0],
                             yaw_rad: pose[b][4],
                             y_rel_m: sol.y_m,

@@ -97,10 +97,15 @@ pub struct Y25Axlebox {
     pub inner_stiffness_n_per_m: f64,
     /// Compression at which the inner springs engage (m).
     pub inner_engage_compression_m: f64,
-    /// Lenoir friction coefficients (longitudinal, lateral): friction bound = μ_L × spring force.
-    pub lenoir_coefficient: [f64; 2],
-    /// Velocity of the smoothed Coulomb law's transition (m/s): F = −μ_L F_z tanh(v / v0).
-    pub friction_velocity_mps: f64,
+    /// Lenoir friction coefficients (longitudinal, lateral, vertical): friction bound =
+    /// μ_L × spring force.
+    pub lenoir_coefficient: [f64; 3],
+    /// Stick stiffness in series with the Lenoir slider, x, y, z (N/m).
+    pub stick_stiffness_n_per_m: [f64; 3],
+    /// Knee exponent n of the elasto-plastic flow rule (`dynamics::lenoir`), ≥ 1.
+    pub slip_exponent: f64,
+    /// Regularisation velocity ε of the slider's direction switch (m/s).
+    pub smoothing_velocity_mps: f64,
     /// Linear stiffness in parallel with the friction (link pendulum, spring shear), x and y (N/m).
     pub parallel_stiffness_n_per_m: [f64; 2],
     /// Free lateral clearance before the bump stop (m).
@@ -111,6 +116,9 @@ pub struct Y25Axlebox {
     /// builder from the masses, not read from the file).
     #[serde(skip)]
     pub static_load_n: f64,
+    /// Static compression of the nested springs under `static_load_n` (m), computed by the builder.
+    #[serde(skip)]
+    pub static_compression_m: f64,
 }
 
 /// Parameters of the flat centre plate (centre bowl) with side bearers.
@@ -126,10 +134,14 @@ pub struct CentreBowl {
     pub preload_n: f64,
     /// Friction coefficient of the plate.
     pub friction_coefficient: f64,
-    /// Effective friction radius of the plate (m): torque = μ Q r_eff tanh(ω/ω0).
+    /// Effective friction radius of the plate (m): slip torque = μ Q r_eff (+ side bearers).
     pub friction_radius_m: f64,
-    /// Yaw rate of the smoothed friction transition (rad/s).
-    pub friction_rate_rad_s: f64,
+    /// Torsional stick stiffness of the plate and side-bearer friction in yaw (N·m/rad).
+    pub yaw_stick_stiffness_n_m_per_rad: f64,
+    /// Knee exponent n of the elasto-plastic yaw friction (`dynamics::lenoir`), ≥ 1.
+    pub slip_exponent: f64,
+    /// Regularisation yaw rate ε of the slider's direction switch (rad/s).
+    pub smoothing_rate_rad_s: f64,
     /// Side-bearer preload per side (N) and their semi-spacing (m): they add μ_sb P b_sb friction.
     pub side_bearer_preload_n: f64,
     /// Side-bearer semi-spacing (m).

@@ -13,6 +13,18 @@ use super::overrides::{ParamError, check_range};
 use super::wheelset_file::{WheelsetParams, validate_contact, validate_wheelset, wheelset_free};
 use crate::vehicle::GRAVITY_M_S2;
 
+/// Static compression (m) of the nested springs under `load_n`: the inverse of the bilinear
+/// characteristic F = k1 c (c ≤ c_e), k1 c + k2 (c − c_e) beyond.
+pub fn nested_spring_compression_m(p: &Y25Axlebox, load_n: f64) -> f64 {
+    let k1 = p.outer_stiffness_n_per_m;
+    let f_engage = k1 * p.inner_engage_compression_m;
+    if load_n <= f_engage {
+        load_n / k1
+    } else {
+        p.inner_engage_compression_m + (load_n - f_engage) / (k1 + p.inner_stiffness_n_per_m)
+    }
+}
+
 /// Carbody.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -134,14 +146,14 @@ impl Y25File {
         let p = &self.primary.axlebox;
         check_range(
             file,
-            "primary.outer_stiffness_n_per_m",
+            "primary.axlebox.outer_stiffness_n_per_m",
             p.outer_stiffness_n_per_m,
             p.outer_stiffness_n_per_m > 0.0,
             "must be > 0",
         )?;
         check_range(
             file,
-            "primary.inner_stiffness_n_per_m",
+            "primary.axlebox.inner_stiffness_n_per_m",
             p.inner_stiffness_n_per_m,
             p.inner_stiffness_n_per_m >= 0.0,
             "must be ≥ 0",
@@ -149,26 +161,45 @@ impl Y25File {
         for (k, mu) in p.lenoir_coefficient.iter().enumerate() {
             check_range(
                 file,
-                &format!("primary.lenoir_coefficient[{k}]"),
+                &format!("primary.axlebox.lenoir_coefficient[{k}]"),
                 *mu,
                 (0.0..=1.0).contains(mu),
                 "must be in [0, 1]",
             )?;
         }
-        check_range(
-            file,
-            "primary.friction_velocity_mps",
-            p.friction_velocity_mps,
-            p.friction_velocity_mps > 0.0,
-            "must be > 0",
-        )?;
-        check_range(
-            file,
-            "secondary.friction_rate_rad_s",
-            self.secondary.bowl.friction_rate_rad_s,
-            self.secondary.bowl.friction_rate_rad_s > 0.0,
-            "must be > 0",
-        )
+        for (k, ks) in p.stick_stiffness_n_per_m.iter().enumerate() {
+            check_range(
+                file,
+                &format!("primary.axlebox.stick_stiffness_n_per_m[{k}]"),
+                *ks,
+                *ks > 0.0,
+                "must be > 0",
+            )?;
+        }
+        let bw = &self.secondary.bowl;
+        for (k, v) in [
+            ("primary.axlebox.slip_exponent", p.slip_exponent),
+            ("secondary.bowl.slip_exponent", bw.slip_exponent),
+        ] {
+            check_range(file, k, v, (1.0..=16.0).contains(&v), "must be in [1, 16]")?;
+        }
+        for (k, v) in [
+            (
+                "primary.axlebox.smoothing_velocity_mps",
+                p.smoothing_velocity_mps,
+            ),
+            (
+                "secondary.bowl.smoothing_rate_rad_s",
+                bw.smoothing_rate_rad_s,
+            ),
+            (
+                "secondary.bowl.yaw_stick_stiffness_n_m_per_rad",
+                bw.yaw_stick_stiffness_n_m_per_rad,
+            ),
+        ] {
+            check_range(file, k, v, v > 0.0, "must be > 0")?;
+        }
+        Ok(())
     }
 
     /// Builds the wagon: body 0 carbody, 1–2 bogie frames (front, rear), 3–6 wheelsets
@@ -238,6 +269,7 @@ impl Y25File {
             for (side, sign) in [("left", 1.0), ("right", -1.0)] {
                 let mut ab = self.primary.axlebox.clone();
                 ab.static_load_n = axlebox_load;
+                ab.static_compression_m = nested_spring_compression_m(&ab, axlebox_load);
                 elements.push(Element {
                     name: format!("ws{} {side} axlebox", k + 1),
                     a: Attach::Body(frame),
