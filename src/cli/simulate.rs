@@ -250,5 +250,75 @@ fn figures(out: &Path, h: &TimeHistory) -> anyhow::Result<()> {
     )
     .stacked(curvature_panel(h));
     save(&fig, out, "y_over_q")?;
+    if n >= 2 && h.samples.iter().any(|s| s.wheelsets[0].lenoir_bound_n[0][2] > 0.0) {
+        save(&wagon_figure(h), out, "wagon")?;
+    }
     Ok(())
+}
+
+/// The wagon's overview: angle of attack and lateral displacement of every wheelset, Y/Q of the
+/// leading wheelset's outer wheel (left in left-hand curves, right in right-hand ones; the
+/// larger of the two on straight track), the Lenoir friction of the leading wheelset's
+/// axleboxes, and the curvature beneath.
+fn wagon_figure(h: &TimeHistory) -> Figure {
+    let s = "distance s (m)";
+    let outer_yq = h
+        .samples
+        .iter()
+        .map(|x| {
+            let w = &x.wheelsets[0].wheels;
+            let yq = |i: usize| w[i].y_n / w[i].q_n.max(1.0);
+            let k = x.curvature_1_per_m;
+            let v = if k > 1e-6 {
+                yq(0)
+            } else if k < -1e-6 {
+                yq(1)
+            } else {
+                yq(0).max(yq(1))
+            };
+            (x.s_m, v)
+        })
+        .collect();
+    let mut lenoir = Vec::new();
+    for (side, name) in [(0usize, "L"), (1, "R")] {
+        for (d, dir) in [(0usize, "x"), (1, "y"), (2, "z")] {
+            lenoir.push(Series::line(
+                &format!("ws1{name} {dir}"),
+                h.samples
+                    .iter()
+                    .map(|x| (x.s_m, x.wheelsets[0].lenoir_n[side][d] * 1e-3))
+                    .collect(),
+            ));
+        }
+    }
+    lenoir.push(
+        Series::line(
+            "bound μ_z Fz (1L)",
+            h.samples
+                .iter()
+                .map(|x| (x.s_m, x.wheelsets[0].lenoir_bound_n[0][2] * 1e-3))
+                .collect(),
+        )
+        .colored(7),
+    );
+    Figure::new(
+        "Wagon: angle of attack, lateral displacement, leading outer Y/Q, Lenoir friction",
+        panel(
+            s,
+            "angle of attack (mrad)",
+            per_wheelset(h, |w| w.yaw_rad * 1e3, "yaw"),
+        ),
+    )
+    .stacked(panel(
+        s,
+        "lateral displacement y (mm)",
+        per_wheelset(h, |w| w.y_m * 1e3, "y"),
+    ))
+    .stacked(panel(
+        s,
+        "Y/Q leading outer wheel (-)",
+        vec![Series::line("ws1 outer", outer_yq)],
+    ))
+    .stacked(panel(s, "Lenoir friction ws1 (kN)", lenoir))
+    .stacked(curvature_panel(h))
 }

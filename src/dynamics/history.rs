@@ -113,6 +113,16 @@ pub struct WheelsetSample {
     pub curvature_1_per_m: f64,
     /// Wheels (left, right).
     pub wheels: [WheelSample; 2],
+    /// Lenoir friction force of the (left, right) axlebox in x, y, z as transmitted (N); zero
+    /// for vehicles without Lenoir links.
+    #[serde(default)]
+    pub lenoir_n: [[f64; 3]; 2],
+    /// The same before the safety clamp: the integrated elastic force (N).
+    #[serde(default)]
+    pub lenoir_elastic_n: [[f64; 3]; 2],
+    /// Current Lenoir bound μ_L × vertical spring force, same layout (N).
+    #[serde(default)]
+    pub lenoir_bound_n: [[f64; 3]; 2],
 }
 
 /// One sample of the history.
@@ -142,6 +152,9 @@ pub fn sample_from(t_s: f64, s_m: f64, curvature: f64, detail: &[WheelsetState])
             roll_rate_rad_s: d.motion.roll_rate_rad_s,
             spin_rad_s: d.motion.spin_rad_s,
             curvature_1_per_m: d.motion.curvature_1_per_m,
+            lenoir_n: d.axlebox_friction_n,
+            lenoir_elastic_n: d.axlebox_friction_elastic_n,
+            lenoir_bound_n: d.axlebox_friction_bound_n,
             wheels: std::array::from_fn(|i| {
                 let w = &d.wheels[i];
                 WheelSample {
@@ -220,6 +233,14 @@ impl TimeHistory {
                 }
             }
         }
+        for i in 1..=n {
+            for side in ["l", "r"] {
+                for d in ["x", "y", "z"] {
+                    h.push(format!("ws{i}{side}_lenoir_{d}_kn"));
+                }
+                h.push(format!("ws{i}{side}_lenoir_bound_z_kn"));
+            }
+        }
         h
     }
 
@@ -273,6 +294,12 @@ impl TimeHistory {
                         }
                         None => r.extend([0.0, f64::NAN, f64::NAN]),
                     }
+                }
+            }
+            for w in &s.wheelsets {
+                for side in 0..2 {
+                    r.extend(w.lenoir_n[side].iter().map(|f| f * 1e-3));
+                    r.push(w.lenoir_bound_n[side][2] * 1e-3);
                 }
             }
             r

@@ -160,6 +160,9 @@ mod tests {
                         spin_rad_s: 0.0,
                         curvature_1_per_m: 0.0,
                         wheels: [wheel, wheel],
+                        lenoir_n: [[0.0; 3]; 2],
+                        lenoir_elastic_n: [[0.0; 3]; 2],
+                        lenoir_bound_n: [[0.0; 3]; 2],
                     }],
                 })
                 .collect(),
