@@ -250,7 +250,11 @@ fn figures(out: &Path, h: &TimeHistory) -> anyhow::Result<()> {
     )
     .stacked(curvature_panel(h));
     save(&fig, out, "y_over_q")?;
-    if n >= 2 && h.samples.iter().any(|s| s.wheelsets[0].lenoir_bound_n[0][2] > 0.0) {
+    if n >= 2
+        && h.samples
+            .iter()
+            .any(|s| s.wheelsets[0].lenoir_bound_n[0][2] > 0.0)
+    {
         save(&wagon_figure(h), out, "wagon")?;
     }
     Ok(())

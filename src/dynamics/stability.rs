@@ -78,8 +78,12 @@ pub fn eigenvalues(a: &DMatrix<f64>) -> Option<Vec<nalgebra::Complex<f64>>> {
     let mut b = a.clone();
     nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
     let n = b.nrows();
-    nalgebra::linalg::Schur::try_new(b, f64::EPSILON, 1000 * n.max(1))
-        .map(|s| s.complex_eigenvalues().iter().copied().collect())
+    // Deflation at machine precision first; a looser (still 1e-12 relative) criterion if the
+    // iteration stalls on a nearly defective cluster (the stuck sliders' zero eigenvalues).
+    [f64::EPSILON, 1e-12].iter().find_map(|&eps| {
+        nalgebra::linalg::Schur::try_new(b.clone(), eps, 1000 * n.max(1))
+            .map(|s| s.complex_eigenvalues().iter().copied().collect())
+    })
 }
 
 /// Largest real part of the eigenvalues of a square matrix; NaN if they cannot be computed.

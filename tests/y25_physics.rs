@@ -1,0 +1,209 @@
+//! Y25 wagon checks (issue 8): static equilibrium, straight running, the elasto-plastic Lenoir
+//! bound over a run, linear stability in stick, the friction level's effect on the limit cycle,
+//! and tare vs laden Y/Q in a curve. Each run is short (≤ 400 m) to keep the suite fast.
+
+use std::path::Path;
+use wheelwear::dynamics::scenario::Scenario;
+use wheelwear::dynamics::stability::linear_growth_rate;
+use wheelwear::dynamics::suspension::{element_load, nested_spring_force_n};
+use wheelwear::dynamics::{RunOptions, RunResult, simulate};
+use wheelwear::geometry::TableOptions;
+use wheelwear::track::{Irregularity, IrregularityOptions, Track};
+use wheelwear::vehicle::{GRAVITY_M_S2, Law, load_vehicle};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scenario(vehicle: &str, track: &str, irregular: bool, sets: &[&str]) -> Scenario {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let model = load_vehicle(&root().join("vehicles").join(vehicle), &sets).unwrap();
+    let track = Track::from_file(&root().join("tracks").join(track)).unwrap();
+    let irr = irregular.then(|| {
+        let p = track
+            .irregularity_path()
+            .expect("track names irregularities");
+        Irregularity::from_csv(p, &IrregularityOptions::default()).unwrap()
+    });
+    Scenario::new(model, track, irr, TableOptions::default()).unwrap()
+}
+
+fn run(sc: &Scenario, speed: f64, distance: f64, y0_m: f64) -> RunResult {
+    let sys = sc.system(speed, 0.0).unwrap();
+    let opts = RunOptions {
+        distance_m: distance,
+        initial_lateral_m: y0_m,
+        ..RunOptions::default()
+    };
+    simulate(&sys, &opts, &mut |_| {}).unwrap_or_else(|f| panic!("{}", f.error))
+}
+
+/// At rest (centred, zero friction states) every wheel carries axle load / 2 within 0.5 % and
+/// every body acceleration and friction-state rate vanishes (below 1e-3 in SI units: the
+/// finite contact-table resolution); the springs sit on the branch of the bilinear characteristic
+/// their load puts them on (laden: inner springs engaged; tare: outer only) and carry exactly
+/// the static load. 0.5 % is the issue's tolerance; the residual here is the contact table's
+/// interpolation of the centred wheel radii (~1e-4 relative).
+#[test]
+fn static_equilibrium_wheel_loads_and_spring_deflections_laden_and_tare() {
+    for (file, engaged) in [("y25.toml", true), ("y25-tare.toml", false)] {
+        let sc = scenario(file, "straight-1km.toml", false, &[]);
+        let sys = sc.system(10.0, 0.0).unwrap();
+        let x = sys.initial_state(0.0);
+        let axle_load_n = sc.model.total_mass_kg() * GRAVITY_M_S2 / 4.0;
+        for ws in sys.detail(&x, 0.0) {
+            for w in &ws.wheels {
+                let rel = (w.q_n - 0.5 * axle_load_n).abs() / (0.5 * axle_load_n);
+                assert!(
+                    rel < 5e-3,
+                    "{file}: Q = {} N vs {}",
+                    w.q_n,
+                    0.5 * axle_load_n
+                );
+            }
+        }
+        let mut dx = vec![0.0; x.len()];
+        sys.rhs(&x, 0.0, &mut dx);
+        // Positions, velocities and friction states; the spin excesses are left out: in the
+        // centred two-point contact the points' radii differ, so ω = V/r0 is not torque-free and
+        // the spin settles within milliseconds (a property of the contact, not the suspension).
+        let worst = dx
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !sys.layout.spin.contains(i))
+            .fold(0.0f64, |m, (_, d)| m.max(d.abs()));
+        assert!(worst < 1e-3, "{file}: largest |ẋ| at rest {worst}");
+        for e in &sc.model.elements {
+            let Law::Y25Axlebox(p) = &e.law else { continue };
+            let c = p.static_compression_m;
+            assert_eq!(c > p.inner_engage_compression_m, engaged, "{file}: {c} m");
+            assert!((nested_spring_force_n(p, c) - p.static_load_n).abs() < 1e-6 * p.static_load_n);
+            let pose = vec![[0.0; 5]; sc.model.bodies.len()];
+            let tp = vec![sc.track.at(0.0); sc.model.bodies.len()];
+            let a = match e.a {
+                wheelwear::vehicle::Attach::Body(a) => Some(a),
+                wheelwear::vehicle::Attach::Ground => None,
+            };
+            let l = element_load(e, &sc.model, a, &pose, &pose, &tp, &tp[0], 10.0, [0.0; 3]);
+            assert!((l.force_n[2] + p.static_load_n).abs() < 1e-6 * p.static_load_n);
+        }
+    }
+}
+
+/// Straight track without irregularities at 20 m/s, started 0.8 mm off centre: every wheelset
+/// stays within 1 mm of the centre line (the issue's bound) over 100 m.
+#[test]
+fn straight_at_20_mps_wheelsets_stay_within_1_mm() {
+    let sc = scenario("y25.toml", "straight-1km.toml", false, &[]);
+    let r = run(&sc, 20.0, 100.0, 0.8e-3);
+    let y = r.history.max_abs_y_m();
+    assert!(y < 1e-3, "max |y| = {} mm", y * 1e3);
+}
+
+/// Over 200 m of the reference line with its irregularities at 20 m/s the integrated elastic
+/// Lenoir force (before the clamp) never exceeds μ_L × the vertical spring force in any
+/// direction of any axlebox. Tolerance 1e-3 relative + 1 N: the invariant |F| ≤ B holds for the
+/// exact ODE; the integrator's local error (rtol 1e-4 on a state of order 0.1) is below it. The
+/// run must also reach slip (|F| > 0.9 B somewhere), else the check would be vacuous.
+#[test]
+fn lenoir_force_never_exceeds_mu_times_spring_force_over_a_run() {
+    let sc = scenario("y25.toml", "reference-line.toml", true, &[]);
+    let r = run(&sc, 20.0, 200.0, 0.0);
+    let mut worst: f64 = 0.0;
+    for s in &r.history.samples {
+        for ws in &s.wheelsets {
+            for side in 0..2 {
+                for d in 0..3 {
+                    let (f, b) = (ws.lenoir_elastic_n[side][d], ws.lenoir_bound_n[side][d]);
+                    assert!(
+                        f.abs() <= b * (1.0 + 1e-3) + 1.0,
+                        "t = {}: {f} > {b}",
+                        s.t_s
+                    );
+                    assert!(ws.lenoir_n[side][d].abs() <= b);
+                    worst = worst.max(f.abs() / b.max(1.0));
+                }
+            }
+        }
+    }
+    assert!(worst > 0.9, "the links never slipped: max |F|/B = {worst}");
+}
+
+/// Linearised about the centred state the links stick, so the model is a set of springs: the
+/// laden wagon's largest hunting growth rate is negative at 40 m/s (linear critical speed above
+/// it: 60.8 m/s measured), the tare wagon too, and the growth rate does not depend on μ_L (no
+/// slip in a linearisation). 1e-9 1/s: the finite-difference Jacobian's rounding.
+#[test]
+fn linear_stability_in_stick_is_above_40_mps_and_independent_of_mu() {
+    let laden = scenario("y25.toml", "straight-1km.toml", false, &[]);
+    let g40 = linear_growth_rate(&laden, 40.0).unwrap();
+    assert!(g40 < 0.0, "laden growth at 40 m/s {g40}");
+    let tare = scenario("y25-tare.toml", "straight-1km.toml", false, &[]);
+    assert!(linear_growth_rate(&tare, 40.0).unwrap() < 0.0);
+    let half = scenario(
+        "y25.toml",
+        "straight-1km.toml",
+        false,
+        &["primary.axlebox.lenoir_coefficient=[0.06,0.05,0.05]"],
+    );
+    let h40 = linear_growth_rate(&half, 40.0).unwrap();
+    assert!((h40 - g40).abs() < 1e-9, "{h40} vs {g40}");
+    assert!(linear_growth_rate(&laden, 70.0).unwrap() > 0.0);
+}
+
+/// Peak-to-peak lateral motion of wheelset 1 over the last quarter of a run (m).
+fn tail_swing_m(r: &RunResult) -> f64 {
+    let h = &r.history.samples;
+    let ys = h[h.len() * 3 / 4..].iter().map(|s| s.wheelsets[0].y_m);
+    let (lo, hi) = ys.fold((f64::MAX, f64::MIN), |m, y| (m.0.min(y), m.1.max(y)));
+    hi - lo
+}
+
+/// The friction level decides the large-amplitude behaviour: started 5 mm off centre at
+/// 35 m/s on ideal straight track the laden wagon settles into a limit cycle (≈ 9.6 mm peak to
+/// peak) with the file's μ_L, while with μ_L halved the oscillation dies out (0.02 mm). So
+/// halving μ_L *raises* the nonlinear critical speed here: the lateral coefficient is the one
+/// that matters (halving μ_x or μ_z alone keeps the cycle, halving μ_y alone removes it).
+/// Thresholds 3 mm / 1 mm sit far from both measured values.
+#[test]
+fn halving_lenoir_mu_removes_the_35_mps_limit_cycle() {
+    let base = scenario("y25.toml", "straight-1km.toml", false, &[]);
+    let swing = tail_swing_m(&run(&base, 35.0, 300.0, 5e-3));
+    assert!(swing > 3e-3, "no limit cycle with the file's μ: {swing}");
+    let half = scenario(
+        "y25.toml",
+        "straight-1km.toml",
+        false,
+        &["primary.axlebox.lenoir_coefficient=[0.06,0.05,0.05]"],
+    );
+    let swing = tail_swing_m(&run(&half, 35.0, 300.0, 5e-3));
+    assert!(swing < 1e-3, "limit cycle with μ halved: {swing}");
+}
+
+/// Tare vs laden in the R500 curve at 25 m/s (left-hand: outer = right wheel): the leading
+/// outer wheel's Y/Q is higher tare (0.121) than laden (0.078) because the guiding forces are
+/// set by the suspension's yaw/lateral stiffness and the creep saturation, which do not scale
+/// with the load, while Q falls to a quarter. Required: tare ≥ 1.2 × laden (measured 1.55).
+#[test]
+fn tare_leading_outer_wheel_has_higher_y_over_q_than_laden_in_r500() {
+    let mean_yq = |file: &str| {
+        let sc = scenario(file, "curve-r500.toml", false, &[]);
+        let r = run(&sc, 25.0, 400.0, 0.0);
+        let body: Vec<f64> = r
+            .history
+            .samples
+            .iter()
+            .filter(|s| s.s_m > 200.0)
+            .map(|s| {
+                let w = &s.wheelsets[0].wheels[1];
+                w.y_n / w.q_n
+            })
+            .collect();
+        body.iter().sum::<f64>() / body.len() as f64
+    };
+    let (laden, tare) = (mean_yq("y25.toml"), mean_yq("y25-tare.toml"));
+    assert!(
+        laden > 0.0 && tare > 1.2 * laden,
+        "laden {laden}, tare {tare}"
+    );
+}
