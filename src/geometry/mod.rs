@@ -42,6 +42,9 @@
 
 pub mod conicity;
 pub mod equivalent;
+#[cfg(test)]
+mod fast_scan_tests;
+mod poly;
 pub mod search;
 pub mod setup;
 mod side;

@@ -206,6 +206,14 @@ impl ContactSearch {
         })
     }
 
+    /// Reference mode for tests: every scan refines every candidate with the profiles' own
+    /// spline evaluation, no shortcuts (see `side::scan`).
+    #[cfg(test)]
+    pub(crate) fn set_full_scan(&mut self, on: bool) {
+        self.left.set_full_scan(on);
+        self.right.set_full_scan(on);
+    }
+
     /// The options in use.
     pub fn options(&self) -> &SearchOptions {
         &self.opts
@@ -240,25 +248,61 @@ impl ContactSearch {
         };
         let (mut lo, mut hi) = (-max, max);
         let mut last_f = f64::NAN;
-        for it in 1..=self.opts.max_iterations {
-            let sl = self.left.scan(y_m, th).ok_or(GeometryError::NoOverlap {
-                y_m,
-                side: Side::Left,
-            })?;
-            let sr = self.right.scan(-y_m, -th).ok_or(GeometryError::NoOverlap {
-                y_m,
-                side: Side::Right,
-            })?;
-            let (ml, mr) = (sl.mins[0], sr.mins[0]);
-            let f = ml.h - mr.h;
-            last_f = f;
-            // At a contact jump F is discontinuous in θ (the main point switches between two
-            // minima of nearly equal depth); once the bracket has collapsed, the remaining gap
-            // is accepted if it meets the SPEC's 1e-6 m.
-            let collapsed = hi - lo < 1e-14 && f.abs() <= JUMP_ACCEPT_M;
-            if f.abs() <= self.opts.tolerance_m || collapsed {
-                return self.finish(y_m, th, &sl, &sr, it);
+        let tol = self.opts.tolerance_m;
+        // At a contact jump F is discontinuous in θ (the main point switches between two
+        // minima of nearly equal depth); once the bracket has collapsed, the remaining gap is
+        // accepted if it meets the SPEC's 1e-6 m.
+        let converged = |f: f64, lo: f64, hi: f64| {
+            f.abs() <= tol || (hi - lo < 1e-14 && f.abs() <= JUMP_ACCEPT_M)
+        };
+        // A warm solve tracks the minima of the previous evaluation while iterating and
+        // confirms the converged roll with one full scan; a cold one scans every step.
+        let mut tracking = warm.is_some();
+        if !tracking {
+            self.left.forget();
+            self.right.forget();
+        }
+        let mut it = 0;
+        while it < self.opts.max_iterations {
+            it += 1;
+            let tracked = if tracking {
+                let l = self.left.track(y_m, th);
+                let r = self.right.track(-y_m, -th);
+                l.zip(r)
+            } else {
+                None
+            };
+            let (sl, sr) = match tracked {
+                Some(t) => t,
+                None => {
+                    if tracking {
+                        // Tracking lost its minima: earlier F values may belong to the wrong
+                        // minimum, so the bracket restarts and every further step scans.
+                        tracking = false;
+                        (lo, hi) = (-max, max);
+                    }
+                    self.scan_both(y_m, th)?
+                }
+            };
+            let (mut ml, mut mr) = (sl.mins[0], sr.mins[0]);
+            let mut f = ml.h - mr.h;
+            if converged(f, lo, hi) {
+                if !tracking {
+                    return self.finish(y_m, th, &sl, &sr, it);
+                }
+                // Confirm with a full scan (it also finds second points).
+                it += 1;
+                let (vl, vr) = self.scan_both(y_m, th)?;
+                f = vl.mins[0].h - vr.mins[0].h;
+                if converged(f, lo, hi) {
+                    return self.finish(y_m, th, &vl, &vr, it);
+                }
+                // The tracked minima were not the lowest: restart as a cold search from here.
+                tracking = false;
+                (lo, hi) = (-max, max);
+                (ml, mr) = (vl.mins[0], vr.mins[0]);
             }
+            last_f = f;
             if (th >= max && f < 0.0) || (th <= -max && f > 0.0) {
                 return Err(GeometryError::RollOutOfRange {
                     y_m,
@@ -292,6 +336,26 @@ impl ContactSearch {
             iterations: self.opts.max_iterations,
             residual_m: last_f.abs(),
         })
+    }
+
+    /// Full scans of both wheels at roll θ.
+    fn scan_both(&mut self, y_m: f64, th: f64) -> Result<(Scan, Scan), GeometryError> {
+        let margin = self.opts.second_point_tol_m;
+        let l = self
+            .left
+            .scan(y_m, th, margin)
+            .ok_or(GeometryError::NoOverlap {
+                y_m,
+                side: Side::Left,
+            })?;
+        let r = self
+            .right
+            .scan(-y_m, -th, margin)
+            .ok_or(GeometryError::NoOverlap {
+                y_m,
+                side: Side::Right,
+            })?;
+        Ok((l, r))
     }
 
     fn finish(

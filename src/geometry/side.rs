@@ -9,9 +9,18 @@
 //! refined by safeguarded Newton on H' with the analytic H''. By the envelope theorem the
 //! sensitivity of the minimum to roll is the partial derivative at fixed y_p:
 //! `∂H/∂θ_s = η c − (ζ − r0) n − z_r'·(−η n − (ζ − r0) c)`.
+//!
+//! The hot path evaluates both profiles through [`Poly`] (the same splines as cubic polynomials
+//! per interval, no divisions); the reference mode (`full_scan`, for tests) uses the profiles'
+//! own spline evaluation and refines every candidate of every scan without shortcuts. The scan
+//! itself is in [`scan`].
 
+mod scan;
+mod track;
+
+use super::poly::Poly;
 use super::setup::PlacedRail;
-use crate::profile::Profile;
+use crate::profile::{Profile, SplinePoint};
 
 /// At most this many local minima are kept per scan (the lowest ones).
 pub(crate) const MAX_MINIMA: usize = 4;
@@ -34,6 +43,8 @@ pub(crate) struct Minimum {
     pub dh_dtheta: f64,
     /// Rail slope at the point in the side frame (= the common tangent).
     pub slope: f64,
+    /// H' at the point (≈ 0 at a refined interior minimum).
+    pub dh_dyp: f64,
     /// Set when the minimum lies at the end of the scanned range: "wheel" or "rail".
     pub edge: Option<&'static str>,
     /// The edge is the lower (negative y_p) end of the range.
@@ -54,17 +65,28 @@ pub(crate) struct Scan {
 pub(crate) struct SideGeom {
     wheel: Profile,
     rail: Profile,
+    wheel_poly: Poly,
+    rail_poly: Poly,
     off_w: f64,
     off_r: f64,
     r0: f64,
     scan_y0: f64,
     scan_h: f64,
     scan_z: Vec<f64>,
+    /// η = o_w + y_p and ζ = z_w − r0 at the scan points.
+    scan_eta: Vec<f64>,
+    scan_zeta: Vec<f64>,
     rail_lo: f64,
     rail_hi: f64,
     /// The flange tip (lowest wheel point at y < 0), if interior to the profile.
     pub y_tip: Option<f64>,
+    /// H at scan point k in slot k + 1 (slots 0 and n + 1 and those outside the scanned window
+    /// hold +∞ while the scan uses them).
     scratch: Vec<f64>,
+    /// The interior minima of the last scan or track, for tracking in the next evaluation.
+    last: Scan,
+    /// Reference mode: spline evaluation, every candidate refined from its bracket's midpoint.
+    full_scan: bool,
 }
 
 impl SideGeom {
@@ -83,16 +105,24 @@ impl SideGeom {
         Self {
             wheel: wheel.clone(),
             rail: rail.profile.clone(),
+            wheel_poly: Poly::new(wheel),
+            rail_poly: Poly::new(&rail.profile),
             off_w,
             off_r: rail.offset_m,
             r0,
             scan_y0: w0,
             scan_h: scan_step_m,
+            scan_eta: (0..n)
+                .map(|k| off_w + (w0 + k as f64 * scan_step_m))
+                .collect(),
+            scan_zeta: scan_z.iter().map(|z| z - r0).collect(),
             scan_z,
             rail_lo,
             rail_hi,
             y_tip,
-            scratch: vec![f64::INFINITY; n],
+            scratch: vec![f64::INFINITY; n + 2],
+            last: Scan::default(),
+            full_scan: false,
         }
     }
 
@@ -111,105 +141,66 @@ impl SideGeom {
         self.off_r
     }
 
-    /// Scans H over the wheel and refines the lowest local minima. Returns `None` when no wheel
-    /// point lies over the rail.
-    pub fn scan(&mut self, ys: f64, ths: f64) -> Option<Scan> {
-        let (n_s, c) = ths.sin_cos();
-        let n = self.scan_z.len();
-        // Index window: invert u ≈ Y_s + η c + r0 n (|ζ n| ≤ 40 mm · |n| covered by the margin).
-        let margin = 0.04 * n_s.abs() + 2.0 * self.scan_h;
-        let to_k =
-            |u: f64| (((u - ys - self.r0 * n_s) / c - self.off_w) - self.scan_y0) / self.scan_h;
-        let k_lo = to_k(self.off_r + self.rail_lo - margin).floor().max(0.0);
-        let k_hi = to_k(self.off_r + self.rail_hi + margin).ceil();
-        if !(k_hi >= 0.0 && k_lo <= (n - 1) as f64) {
-            return None;
+    /// Switches the reference mode (see the module doc) on or off.
+    #[cfg(test)]
+    pub fn set_full_scan(&mut self, on: bool) {
+        self.full_scan = on;
+    }
+
+    /// Forgets the tracked minima (called at the start of a cold solve, so that it does not
+    /// depend on what was solved before).
+    pub fn forget(&mut self) {
+        self.last.n = 0;
+    }
+
+    /// Remembers the interior refined minima of a scan or track: the candidates the next
+    /// `track` follows.
+    fn remember(&mut self, scan: &Scan) {
+        self.last.n = 0;
+        for m in &scan.mins[..scan.n] {
+            if m.edge.is_none() {
+                self.last.mins[self.last.n] = *m;
+                self.last.n += 1;
+            }
         }
-        let (k_lo, k_hi) = (k_lo as usize, (k_hi as usize).min(n - 1));
-        let mut any = false;
-        for k in k_lo..=k_hi {
-            let yp = self.scan_y0 + k as f64 * self.scan_h;
-            let zeta = self.scan_z[k] - self.r0;
-            let eta = self.off_w + yp;
-            let u = ys + eta * c - zeta * n_s;
-            let yr = u - self.off_r;
-            self.scratch[k] = if yr >= self.rail_lo && yr <= self.rail_hi {
-                any = true;
-                self.r0 + eta * n_s + zeta * c - self.rail.z_at(yr)
-            } else {
-                f64::INFINITY
-            };
+    }
+
+    #[inline]
+    fn wheel_at(&self, yp: f64) -> SplinePoint {
+        if self.full_scan {
+            self.wheel.eval(yp)
+        } else {
+            self.wheel_poly.eval(yp)
         }
-        if !any {
-            return None;
+    }
+
+    #[inline]
+    fn rail_at(&self, yr: f64) -> SplinePoint {
+        if self.full_scan {
+            self.rail.eval(yr)
+        } else {
+            self.rail_poly.eval(yr)
         }
-        let mut scan = Scan::default();
-        let val = |s: &Self, k: usize| {
-            if k < k_lo || k > k_hi {
-                f64::INFINITY
-            } else {
-                s.scratch[k]
-            }
-        };
-        for k in k_lo..=k_hi {
-            let h = self.scratch[k];
-            if !h.is_finite() {
-                continue;
-            }
-            let left = if k == 0 {
-                f64::INFINITY
-            } else {
-                val(self, k - 1)
-            };
-            let right = val(self, k + 1);
-            if !(h <= left && h < right) {
-                continue;
-            }
-            // Keep the MAX_MINIMA lowest (insertion into the sorted fixed array).
-            let mut pos = scan.n;
-            while pos > 0 && scan.mins[pos - 1].h > h {
-                pos -= 1;
-            }
-            if pos >= MAX_MINIMA {
-                continue;
-            }
-            let end = scan.n.min(MAX_MINIMA - 1);
-            for j in (pos..end).rev() {
-                scan.mins[j + 1] = scan.mins[j];
-            }
-            let (edge, edge_lower) = if !left.is_finite() {
-                (Some(if k == 0 { "wheel" } else { "rail" }), true)
-            } else if !right.is_finite() {
-                (Some(if k + 1 >= n { "wheel" } else { "rail" }), false)
-            } else {
-                (None, false)
-            };
-            scan.mins[pos] = Minimum {
-                yp: self.scan_y0 + k as f64 * self.scan_h,
-                h,
-                edge,
-                edge_lower,
-                ..Minimum::default()
-            };
-            scan.n = (scan.n + 1).min(MAX_MINIMA);
+    }
+
+    #[inline]
+    fn wheel_z(&self, yp: f64) -> f64 {
+        if self.full_scan {
+            self.wheel.z_at(yp)
+        } else {
+            self.wheel_poly.z(yp)
         }
-        for i in 0..scan.n {
-            scan.mins[i] = self.refine(ys, ths, scan.mins[i]);
-        }
-        // Refinement can reorder nearly equal minima.
-        scan.mins[..scan.n].sort_by(|a, b| a.h.total_cmp(&b.h));
-        Some(scan)
     }
 
     /// Point data at y_p: (H, H', H'', ∂H/∂θ_s, u, y_r, rail slope).
     #[inline]
     fn point(&self, ys: f64, n_s: f64, c: f64, yp: f64) -> [f64; 7] {
-        let w = self.wheel.eval(yp);
+        let w = self.wheel_at(yp);
         let zeta = w.z - self.r0;
         let eta = self.off_w + yp;
         let u = ys + eta * c - zeta * n_s;
         let yr = u - self.off_r;
-        let r = self.rail.eval(yr);
+        let r = self.rail_at(yr);
         let du = c - w.slope * n_s;
         let dz = n_s + w.slope * c;
         let h = self.r0 + eta * n_s + zeta * c - r.z;
@@ -219,10 +210,11 @@ impl SideGeom {
         [h, g1, g2, dth, u, yr, r.slope]
     }
 
-    /// Refines a discrete minimum: safeguarded Newton on H' inside its scan bracket. A minimum
+    /// Refines a discrete minimum: safeguarded Newton on H' inside its scan bracket, started
+    /// at `hint` when it lies in the half being refined (else at the half's midpoint). A minimum
     /// flagged at the end of the scanned range stays there (and keeps its flag) when H rises
     /// into the interior; otherwise it is refined on the interior side only.
-    fn refine(&self, ys: f64, ths: f64, m: Minimum) -> Minimum {
+    fn refine(&self, ys: f64, ths: f64, m: Minimum, hint: Option<f64>) -> Minimum {
         let (n_s, c) = ths.sin_cos();
         let (w0, w1) = self.wheel.y_range();
         let mut a = (m.yp - self.scan_h).max(w0);
@@ -241,39 +233,55 @@ impl SideGeom {
                 b = m.yp;
             }
         }
-        // Keep the bracket over the rail.
-        while a < m.yp && !self.over_rail(ys, n_s, c, a) {
+        // Keep the bracket over the rail (the candidate itself is over it).
+        for _ in 0..60 {
+            if a >= m.yp || self.over_rail(ys, n_s, c, a) {
+                break;
+            }
             a = 0.5 * (a + m.yp);
         }
-        while b > m.yp && !self.over_rail(ys, n_s, c, b) {
+        for _ in 0..60 {
+            if b <= m.yp || self.over_rail(ys, n_s, c, b) {
+                break;
+            }
             b = 0.5 * (b + m.yp);
         }
         // Two minima may share one scan bracket (nearly conformal contact): refine each half
-        // on its own and keep the lower.
+        // on its own and keep the lower. The three bracket points are evaluated once.
+        let pm = self.point(ys, n_s, c, m.yp);
         let mut best: Option<Minimum> = None;
-        for (lo, hi) in [(a, m.yp), (m.yp, b)] {
+        for (lo, hi, lower) in [(a, m.yp, true), (m.yp, b, false)] {
             if hi - lo <= 0.0 {
                 continue;
             }
-            let x = self.local_min(ys, n_s, c, lo, hi);
-            let p = self.point(ys, n_s, c, x);
+            let pe = self.point(ys, n_s, c, if lower { lo } else { hi });
+            let (plo, phi) = if lower { (pe, pm) } else { (pm, pe) };
+            let (x, p) = self.local_min(ys, n_s, c, (lo, plo), (hi, phi), hint);
             if best.is_none_or(|q| p[0] < q.h) {
                 best = Some(self.minimum_at(x, p, None, false));
             }
         }
-        best.unwrap_or_else(|| {
-            let p = self.point(ys, n_s, c, m.yp);
-            self.minimum_at(m.yp, p, None, false)
-        })
+        best.unwrap_or_else(|| self.minimum_at(m.yp, pm, None, false))
     }
 
-    /// Minimum of H on [a, b]: safeguarded Newton on H' where H' changes sign, otherwise the
-    /// lower end point, or golden section when H' does not decide it.
-    fn local_min(&self, ys: f64, n_s: f64, c: f64, a: f64, b: f64) -> f64 {
-        let (pa, pb) = (self.point(ys, n_s, c, a), self.point(ys, n_s, c, b));
+    /// Minimum of H on [a, b] (with the point data at both ends): safeguarded Newton on H'
+    /// where H' changes sign (from `start` when it lies inside), otherwise the lower end point,
+    /// or golden section when H' does not decide it. Returns the point and its data.
+    fn local_min(
+        &self,
+        ys: f64,
+        n_s: f64,
+        c: f64,
+        (a, pa): (f64, [f64; 7]),
+        (b, pb): (f64, [f64; 7]),
+        start: Option<f64>,
+    ) -> (f64, [f64; 7]) {
         if pa[1] < 0.0 && pb[1] > 0.0 {
             let (mut a, mut b) = (a, b);
-            let mut x = 0.5 * (a + b);
+            let mut x = match start {
+                Some(x) if x > a && x < b => x,
+                _ => 0.5 * (a + b),
+            };
             for _ in 0..60 {
                 let p = self.point(ys, n_s, c, x);
                 if p[1] < 0.0 {
@@ -289,19 +297,22 @@ impl SideGeom {
                 if !(xn > a && xn < b) {
                     xn = 0.5 * (a + b);
                 }
-                let done = (xn - x).abs() < 1e-13;
+                // Converged: x is within 1e-13 m of the root, keep it with its data.
+                if (xn - x).abs() < 1e-13 {
+                    return (x, p);
+                }
                 x = xn;
-                if done || b - a < 1e-13 {
+                if b - a < 1e-13 {
                     break;
                 }
             }
-            return x;
+            return (x, self.point(ys, n_s, c, x));
         }
         if pa[1] >= 0.0 && pb[1] >= 0.0 && pa[0] <= pb[0] {
-            return a;
+            return (a, pa);
         }
         if pa[1] <= 0.0 && pb[1] <= 0.0 && pb[0] <= pa[0] {
-            return b;
+            return (b, pb);
         }
         // H' does not bracket a single minimum (a kink): golden section on H.
         let gr = 0.5 * (5f64.sqrt() - 1.0);
@@ -315,11 +326,12 @@ impl SideGeom {
                 lo = x1;
             }
         }
-        0.5 * (lo + hi)
+        let x = 0.5 * (lo + hi);
+        (x, self.point(ys, n_s, c, x))
     }
 
     fn over_rail(&self, ys: f64, n_s: f64, c: f64, yp: f64) -> bool {
-        let zeta = self.wheel.z_at(yp) - self.r0;
+        let zeta = self.wheel_z(yp) - self.r0;
         let yr = ys + (self.off_w + yp) * c - zeta * n_s - self.off_r;
         yr >= self.rail_lo && yr <= self.rail_hi
     }
@@ -339,6 +351,7 @@ impl SideGeom {
             u: p[4],
             yr: p[5],
             slope: p[6],
+            dh_dyp: p[1],
             edge,
         }
     }
