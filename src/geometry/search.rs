@@ -11,6 +11,13 @@
 //! is below `tolerance_m`. Warm starts pass the previous roll (and vertical position, which the
 //! search recomputes and does not need). A second contact point is a further local gap minimum,
 //! at least 1 mm away on the wheel, within `second_point_tol_m` of touching.
+//!
+//! Cost: a cold solve scans both wheels at every Newton step (`side::scan`). A warm solve
+//! instead tracks the minima of the previous evaluation (`side::track`, a few Newton steps on
+//! H' each) and confirms the converged roll with one full scan; if tracking loses a minimum or
+//! the scan finds a different lowest one, the bracket restarts and every further step scans.
+//! The result is that of scanning at every step (checked over dense sweeps in
+//! `fast_scan_tests`), not a function of the warm-start history.
 
 use super::setup::{RailPair, WheelsetProfiles, place_rail};
 use super::side::{FLAT_CURVATURE_PER_M, Minimum, Scan, SideGeom};
