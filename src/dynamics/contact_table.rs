@@ -9,6 +9,15 @@
 //! the elastic load sharing (N_j = K_j (Δ − g_j)^{3/2}) hands the load over continuously. Hertz
 //! scaling is exact for fixed curvatures: a, b, p0 ∝ N^{1/3}, approach ∝ N^{2/3}, so each point
 //! stores its patch at a reference load and the patch at any load is a scaling, not a solve.
+//!
+//! Between rows every quantity (z, roll, and each matched point's position, radius, angle,
+//! curvatures, gap and reference patch) is a cubic Hermite interpolant with the rows' central
+//! difference slopes (Catmull–Rom), so the contact geometry, dz/dY, dθ/dY and with them the
+//! wheel–rail forces are C¹ in Y across the rows. Linear interpolation was only C⁰ with dz/dY
+//! jumping at every row (0.05 mm apart): a wheelset moving at 5 cm/s crossed a kink every
+//! millisecond, which capped the step of any error-controlled integrator near 1 ms and upset
+//! the Newton iteration of the implicit ones. Hermite basis: p(w) = h00 p_a + h10 h m_a + h01 p_b
+//! + h11 h m_b with h00 = 2w³ − 3w² + 1, h10 = w³ − 2w² + w, h01 = −2w³ + 3w², h11 = w³ − w².
 
 use crate::contact::{ContactError, HertzPatch, Material, PrincipalCurvatures, hertz_patch};
 use crate::geometry::{ContactPoint, ContactSolution, GeometryTable, WheelContact};
@@ -30,7 +39,7 @@ pub struct DynPoint {
 impl DynPoint {
     /// Hertz constant K in N = K δ^{3/2} (N/m^{3/2}).
     pub fn hertz_constant(&self) -> f64 {
-        N_REF / self.patch_ref.approach_m.powf(1.5)
+        N_REF / (self.patch_ref.approach_m * self.patch_ref.approach_m.sqrt())
     }
 
     /// The patch at normal load N (exact Hertz scaling).
@@ -79,12 +88,136 @@ pub struct TableStats {
     pub regularised_points: usize,
 }
 
+/// Interpolated channels of a point: y_wheel, y_rail, y_track, rolling radius, contact angle,
+/// wheel and rail transverse curvature (1/m), gap, reference patch a, b and approach.
+const NCH: usize = 11;
+
 #[derive(Debug, Clone)]
 struct Row {
     y_m: f64,
     z_m: f64,
     roll_rad: f64,
     wheels: [DynWheel; 2],
+    /// dz/dY and dθ/dY at the row (central differences).
+    dz_dy: f64,
+    droll_dy: f64,
+    /// d(channel)/dY of each point of each wheel, matched to the neighbouring rows.
+    slopes: [[[f64; NCH]; 2]; 2],
+}
+
+fn channels(p: &DynPoint) -> [f64; NCH] {
+    let g = &p.geometry;
+    let inv = |r: f64| if r.is_finite() { 1.0 / r } else { 0.0 };
+    [
+        g.y_wheel_m,
+        g.y_rail_m,
+        g.y_track_m,
+        g.rolling_radius_m,
+        g.contact_angle_rad,
+        inv(g.wheel_transverse_radius_m),
+        inv(g.rail_transverse_radius_m),
+        g.gap_m,
+        p.patch_ref.a_m,
+        p.patch_ref.b_m,
+        p.patch_ref.approach_m,
+    ]
+}
+
+fn from_channels(c: &[f64; NCH]) -> DynPoint {
+    let radius = |k: f64| if k == 0.0 { f64::INFINITY } else { 1.0 / k };
+    DynPoint {
+        geometry: ContactPoint {
+            y_wheel_m: c[0],
+            y_rail_m: c[1],
+            y_track_m: c[2],
+            rolling_radius_m: c[3],
+            contact_angle_rad: c[4],
+            wheel_transverse_radius_m: radius(c[5]),
+            rail_transverse_radius_m: radius(c[6]),
+            gap_m: c[7],
+        },
+        // p0 from a and b keeps N = 2π a b p0 / 3 exact.
+        patch_ref: HertzPatch {
+            a_m: c[8],
+            b_m: c[9],
+            p0_pa: 3.0 * N_REF / (2.0 * std::f64::consts::PI * c[8] * c[9]),
+            approach_m: c[10],
+            normal_load_n: N_REF,
+        },
+    }
+}
+
+/// Index of the point of `w` at the same wheel position as `p` (within MATCH_M), nearest first.
+fn matching(w: &DynWheel, p: &DynPoint, used: &[bool; 2]) -> Option<usize> {
+    (0..w.n)
+        .filter(|&j| !used[j])
+        .filter_map(|j| {
+            let d = (w.points[j]?.geometry.y_wheel_m - p.geometry.y_wheel_m).abs();
+            (d < MATCH_M).then_some((j, d))
+        })
+        .min_by(|x, y| x.1.total_cmp(&y.1))
+        .map(|(j, _)| j)
+}
+
+/// Hermite basis (h00, h10, h01, h11) at w and its derivative with respect to w.
+fn hermite(w: f64) -> ([f64; 4], [f64; 4]) {
+    let (w2, w3) = (w * w, w * w * w);
+    (
+        [
+            2.0 * w3 - 3.0 * w2 + 1.0,
+            w3 - 2.0 * w2 + w,
+            -2.0 * w3 + 3.0 * w2,
+            w3 - w2,
+        ],
+        [
+            6.0 * w2 - 6.0 * w,
+            3.0 * w2 - 4.0 * w + 1.0,
+            -6.0 * w2 + 6.0 * w,
+            3.0 * w2 - 2.0 * w,
+        ],
+    )
+}
+
+/// Central-difference slopes of z, roll and every point's channels (one-sided at the ends and
+/// where a point exists on one side only, zero for a point present in this row alone).
+fn set_slopes(rows: &mut [Row], step_m: f64) {
+    let n = rows.len();
+    for i in 0..n {
+        let (lo, hi) = (i.saturating_sub(1), (i + 1).min(n - 1));
+        let span = (hi - lo) as f64 * step_m;
+        let dz = (rows[hi].z_m - rows[lo].z_m) / span;
+        let dr = (rows[hi].roll_rad - rows[lo].roll_rad) / span;
+        let mut slopes = [[[0.0; NCH]; 2]; 2];
+        for (side, slot) in slopes.iter_mut().enumerate() {
+            let w = rows[i].wheels[side];
+            for (j, p) in w.points.iter().enumerate() {
+                let Some(p) = p else { continue };
+                let c = channels(p);
+                let nb = |k: usize| {
+                    (k != i)
+                        .then(|| {
+                            let o = &rows[k].wheels[side];
+                            matching(o, p, &[false; 2])
+                                .and_then(|m| o.points[m])
+                                .map(|q| channels(&q))
+                        })
+                        .flatten()
+                };
+                let (prev, next) = (nb(lo), nb(hi));
+                let (a, b, d) = match (prev, next) {
+                    (Some(a), Some(b)) => (a, b, 2.0 * step_m),
+                    (Some(a), None) => (a, c, step_m),
+                    (None, Some(b)) => (c, b, step_m),
+                    (None, None) => (c, c, 1.0),
+                };
+                slot[j] = std::array::from_fn(|k| (b[k] - a[k]) / d);
+            }
+        }
+        let r = &mut rows[i];
+        r.dz_dy = dz;
+        r.droll_dy = dr;
+        r.slopes = slopes;
+    }
 }
 
 /// The contact table of one wheelset.
@@ -146,6 +279,9 @@ impl ContactTable {
                         dyn_wheel(&r.left, mat, &mut stats)?,
                         dyn_wheel(&r.right, mat, &mut stats)?,
                     ],
+                    dz_dy: 0.0,
+                    droll_dy: 0.0,
+                    slopes: [[[0.0; NCH]; 2]; 2],
                 })
             })
             .collect::<Result<Vec<_>, ContactError>>()?;
@@ -155,6 +291,7 @@ impl ContactTable {
         let z0 = table.lookup(0.0).z_m;
         let mut rows = rows;
         rows.iter_mut().for_each(|r| r.z_m -= z0);
+        set_slopes(&mut rows, o.step_m);
         Ok(Self {
             rows,
             y_max_m: o.y_max_m,
@@ -183,7 +320,7 @@ impl ContactTable {
         self.y_max_m
     }
 
-    /// Interpolated sample at Y (clamped to the table range). No allocation.
+    /// Interpolated sample at Y (clamped to the table range), C¹ in Y. No allocation.
     pub fn lookup(&self, y_m: f64) -> DynSample {
         let last = self.rows.len() - 1;
         let t = ((y_m + self.y_max_m) / self.step_m).clamp(0.0, last as f64);
@@ -191,40 +328,44 @@ impl ContactTable {
         let i = (t.floor() as usize).min(last - 1);
         let w = t - i as f64;
         let (a, b) = (&self.rows[i], &self.rows[i + 1]);
-        let l = |p: f64, q: f64| p + w * (q - p);
+        let h = self.step_m;
+        let (hb, dhb) = hermite(w);
+        let cub = |p: f64, mp: f64, q: f64, mq: f64| {
+            hb[0] * p + hb[1] * h * mp + hb[2] * q + hb[3] * h * mq
+        };
+        let dcub = |p: f64, mp: f64, q: f64, mq: f64| {
+            (dhb[0] * p + dhb[1] * h * mp + dhb[2] * q + dhb[3] * h * mq) / h
+        };
         DynSample {
-            y_m: l(a.y_m, b.y_m),
-            z_m: l(a.z_m, b.z_m),
-            roll_rad: l(a.roll_rad, b.roll_rad),
-            dz_dy: (b.z_m - a.z_m) / self.step_m,
-            droll_dy: (b.roll_rad - a.roll_rad) / self.step_m,
-            wheels: [
-                self.blend(&a.wheels[0], &b.wheels[0], w),
-                self.blend(&a.wheels[1], &b.wheels[1], w),
-            ],
+            y_m: a.y_m + w * (b.y_m - a.y_m),
+            z_m: cub(a.z_m, a.dz_dy, b.z_m, b.dz_dy),
+            roll_rad: cub(a.roll_rad, a.droll_dy, b.roll_rad, b.droll_dy),
+            dz_dy: dcub(a.z_m, a.dz_dy, b.z_m, b.dz_dy),
+            droll_dy: dcub(a.roll_rad, a.droll_dy, b.roll_rad, b.droll_dy),
+            wheels: [self.blend(a, b, 0, w, &hb), self.blend(a, b, 1, w, &hb)],
         }
     }
 
-    fn blend(&self, a: &DynWheel, b: &DynWheel, w: f64) -> DynWheel {
+    /// The points of wheel `side` between rows a and b: matched points by Hermite
+    /// interpolation, points present in one row only fading out (module doc).
+    fn blend(&self, ra: &Row, rb: &Row, side: usize, w: f64, hb: &[f64; 4]) -> DynWheel {
+        let (a, b) = (&ra.wheels[side], &rb.wheels[side]);
+        let h = self.step_m;
         let mut cand: [Option<DynPoint>; 4] = [None; 4];
         let mut k = 0;
         let mut used_b = [false; 2];
-        for pa in a.points.iter().flatten() {
-            let m = (0..b.n)
-                .filter(|&j| !used_b[j])
-                .map(|j| {
-                    (
-                        j,
-                        (b.points[j].expect("present").geometry.y_wheel_m - pa.geometry.y_wheel_m)
-                            .abs(),
-                    )
-                })
-                .filter(|&(_, d)| d < MATCH_M)
-                .min_by(|x, y| x.1.total_cmp(&y.1));
-            cand[k] = Some(match m {
-                Some((j, _)) => {
-                    used_b[j] = true;
-                    lerp_point(pa, &b.points[j].expect("present"), w)
+        for (ja, pa) in a.points.iter().enumerate() {
+            let Some(pa) = pa else { continue };
+            cand[k] = Some(match matching(b, pa, &used_b) {
+                Some(jb) => {
+                    used_b[jb] = true;
+                    let pb = b.points[jb].expect("matched point present");
+                    let (ca, cb) = (channels(pa), channels(&pb));
+                    let (ma, mb) = (&ra.slopes[side][ja], &rb.slopes[side][jb]);
+                    let c: [f64; NCH] = std::array::from_fn(|q| {
+                        hb[0] * ca[q] + hb[1] * h * ma[q] + hb[2] * cb[q] + hb[3] * h * mb[q]
+                    });
+                    from_channels(&c)
                 }
                 None => fade(pa, self.tol_m, w),
             });
@@ -257,41 +398,6 @@ fn fade(p: &DynPoint, tol: f64, w: f64) -> DynPoint {
     q
 }
 
-fn lerp_point(p: &DynPoint, q: &DynPoint, w: f64) -> DynPoint {
-    let l = |a: f64, b: f64| a + w * (b - a);
-    let (g, h) = (&p.geometry, &q.geometry);
-    let inv = |r: f64| if r.is_finite() { 1.0 / r } else { 0.0 };
-    let radius = |k: f64| if k == 0.0 { f64::INFINITY } else { 1.0 / k };
-    DynPoint {
-        geometry: ContactPoint {
-            y_wheel_m: l(g.y_wheel_m, h.y_wheel_m),
-            y_rail_m: l(g.y_rail_m, h.y_rail_m),
-            y_track_m: l(g.y_track_m, h.y_track_m),
-            rolling_radius_m: l(g.rolling_radius_m, h.rolling_radius_m),
-            contact_angle_rad: l(g.contact_angle_rad, h.contact_angle_rad),
-            wheel_transverse_radius_m: radius(l(
-                inv(g.wheel_transverse_radius_m),
-                inv(h.wheel_transverse_radius_m),
-            )),
-            rail_transverse_radius_m: radius(l(
-                inv(g.rail_transverse_radius_m),
-                inv(h.rail_transverse_radius_m),
-            )),
-            gap_m: l(g.gap_m, h.gap_m),
-        },
-        patch_ref: {
-            let (a, b) = (
-                l(p.patch_ref.a_m, q.patch_ref.a_m),
-                l(p.patch_ref.b_m, q.patch_ref.b_m),
-            );
-            // p0 from a and b keeps N = 2π a b p0 / 3 exact.
-            HertzPatch {
-                a_m: a,
-                b_m: b,
-                p0_pa: 3.0 * N_REF / (2.0 * std::f64::consts::PI * a * b),
-                approach_m: l(p.patch_ref.approach_m, q.patch_ref.approach_m),
-                normal_load_n: N_REF,
-            }
-        },
-    }
-}
+#[cfg(test)]
+#[path = "contact_table_tests.rs"]
+mod tests;

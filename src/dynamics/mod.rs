@@ -3,6 +3,7 @@
 //! the selected tangential model), integrated with diffsol (BDF), recorded as a time history.
 
 pub mod contact_table;
+pub mod creep_table;
 pub mod history;
 pub mod kinematics;
 pub mod scenario;

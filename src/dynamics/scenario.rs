@@ -105,11 +105,12 @@ impl Scenario {
         }
         let material = Material::new(model.contact.youngs_modulus_pa, model.contact.poisson_ratio)?;
         let tm = TangentialModel::from_name(&model.contact.creep_model)?;
-        let contact = ContactModel {
+        let contact = ContactModel::new(
             material,
-            mu: model.contact.friction_coefficient,
-            model: tm,
-        };
+            model.contact.friction_coefficient,
+            tm,
+            model.contact.dynamics_grid,
+        )?;
         let mut s = Self {
             model,
             track,

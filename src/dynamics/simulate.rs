@@ -52,6 +52,12 @@ pub struct RunOptions {
     pub initial_lateral_m: f64,
     /// Relative tolerance of the integrator.
     pub rtol: f64,
+    /// Absolute tolerance of positions (m, rad).
+    pub atol_position_m: f64,
+    /// Absolute tolerance of velocities (m/s, rad/s).
+    pub atol_velocity_mps: f64,
+    /// Absolute tolerance of the spin excess (rad/s).
+    pub atol_spin_rad_s: f64,
     /// Distance over which Nadal's limit must be exceeded to count as flange climb (m).
     pub derailment_distance_m: f64,
 }
@@ -64,6 +70,9 @@ impl Default for RunOptions {
             sample_interval_s: 0.005,
             initial_lateral_m: 0.0,
             rtol: 1e-4,
+            atol_position_m: 1e-7,
+            atol_velocity_mps: 1e-5,
+            atol_spin_rad_s: 1e-4,
             derailment_distance_m: 2.0,
         }
     }
@@ -242,11 +251,11 @@ pub fn simulate(
     let atol: Vec<f64> = (0..n)
         .map(|i| {
             if i < l.nq {
-                1e-7
+                opts.atol_position_m
             } else if i < 2 * l.nq {
-                1e-5
+                opts.atol_velocity_mps
             } else {
-                1e-4
+                opts.atol_spin_rad_s
             }
         })
         .collect();
@@ -323,6 +332,11 @@ where
     let mu = sys.contact.mu;
     let nw = sys.model.wheelsets.len();
     let mut over_limit_m = vec![[0.0f64; 2]; nw];
+    // Nadal's limit per wheel, for the wheel's flange angle (the steepest contact angle in its
+    // table), not for the current contact angle: climbing ends at the flange's steepest part.
+    let nadal: Vec<[f64; 2]> = (0..nw)
+        .map(|w| std::array::from_fn(|i| nadal_limit(sys.flange_angle_rad(w, i), mu)))
+        .collect();
     let mut next_k: u64 = 0;
     let mut sampling = 0.0;
     let mut record = |x: &[f64],
@@ -347,9 +361,7 @@ where
                     .flatten()
                     .map(|p| p.contact_angle_rad)
                     .fold(0.0, f64::max);
-                // Nadal's limit for the wheel's flange angle (the steepest contact angle in its table),
-                // not for the current contact angle: climbing ends at the flange's steepest part.
-                let limit = nadal_limit(sys.flange_angle_rad(w, i), mu);
+                let limit = nadal[w][i];
                 let yq = wh.y_n / wh.q_n.max(1.0);
                 if angle > 0.5 && yq > limit {
                     over[w][i] += v * opts.sample_interval_s;

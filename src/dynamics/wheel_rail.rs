@@ -16,9 +16,11 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::contact_table::{DynSample, DynWheel};
+use super::creep_table::CreepTable;
 use super::kinematics::{ContactAxes, Creep, Wheel, WheelsetMotion, axes, creepages, cross};
 use crate::contact::{FastsimWorkspace, Forces, HertzPatch, Material, TangentialModel};
 use crate::geometry::ContactPoint;
+use std::sync::Arc;
 
 /// Settings of the contact evaluation.
 #[derive(Debug, Clone)]
@@ -29,6 +31,30 @@ pub struct ContactModel {
     pub mu: f64,
     /// Tangential model.
     pub model: TangentialModel,
+    /// FASTSIM tabulated on the dynamics grid, used in place of direct FASTSIM when present
+    /// (`None`: FASTSIM runs directly on every evaluation).
+    pub table: Option<Arc<CreepTable>>,
+}
+
+impl ContactModel {
+    /// Contact settings; with FASTSIM, its table on the `grid` (shared within the process).
+    pub fn new(
+        material: Material,
+        mu: f64,
+        model: TangentialModel,
+        grid: [usize; 2],
+    ) -> Result<Self, crate::contact::ContactError> {
+        let table = match model {
+            TangentialModel::Fastsim => Some(CreepTable::shared(&material, grid[0], grid[1])?),
+            _ => None,
+        };
+        Ok(Self {
+            material,
+            mu,
+            model,
+            table,
+        })
+    }
 }
 
 /// External loads on a wheelset (everything except the wheel–rail forces), track frame.
@@ -111,49 +137,40 @@ fn load_shares(w: &DynWheel, load_n: f64) -> [f64; 2] {
 
 /// Load fractions of two points with Hertz constants `k` (N = K δ^{3/2}) and rigid gaps `gaps`
 /// (m) carrying `load_n` together: both see the same approach Δ of the wheel,
-/// N_j = K_j (Δ − g_j)^{3/2}, Δ found by safeguarded Newton (bracketed by the smaller gap and
-/// the approach at which that point alone carries everything).
+/// N_j = K_j (Δ − g_j)^{3/2}. f(Δ) = Σ N_j − N is convex and increasing, so Newton's method
+/// started right of the root (at the approach at which the nearer point alone carries
+/// everything) decreases monotonically onto it; it stops when the step no longer changes Δ
+/// (typically 4–8 iterations), safeguarded by bisection toward the smaller gap.
 pub fn hertz_load_shares(k: [f64; 2], gaps: [f64; 2], load_n: f64) -> [f64; 2] {
     if load_n <= 0.0 {
         return [1.0, 0.0];
     }
     let g = [gaps[0].max(0.0), gaps[1].max(0.0)];
-    let f = |d: f64| {
-        (0..2)
-            .map(|j| k[j] * (d - g[j]).max(0.0).powf(1.5))
-            .sum::<f64>()
-            - load_n
-    };
-    let df = |d: f64| {
-        (0..2)
-            .map(|j| 1.5 * k[j] * (d - g[j]).max(0.0).sqrt())
-            .sum::<f64>()
-    };
+    let pow15 = |x: f64| x * x.sqrt();
     let (gmin, kmin) = if g[0] <= g[1] {
         (g[0], k[0])
     } else {
         (g[1], k[1])
     };
-    let (mut lo, mut hi) = (gmin, gmin + (load_n / kmin).powf(2.0 / 3.0));
-    let mut d = hi;
+    let lo = gmin;
+    let mut d = gmin + (load_n / kmin).cbrt().powi(2);
     for _ in 0..60 {
-        let fd = f(d);
-        if fd > 0.0 {
-            hi = d;
-        } else {
-            lo = d;
+        let (mut f, mut df) = (-load_n, 0.0);
+        for j in 0..2 {
+            let e = (d - g[j]).max(0.0);
+            let r = e.sqrt();
+            f += k[j] * e * r;
+            df += 1.5 * k[j] * r;
         }
-        let next = d - fd / df(d).max(1e-300);
-        d = if next > lo && next < hi {
-            next
-        } else {
-            0.5 * (lo + hi)
-        };
-        if hi - lo < 1e-13 {
+        let next = d - f / df.max(1e-300);
+        let next = if next > lo { next } else { 0.5 * (lo + d) };
+        let done = (d - next).abs() <= 1e-14 * (d - lo).abs();
+        d = next;
+        if done {
             break;
         }
     }
-    let n: [f64; 2] = std::array::from_fn(|j| k[j] * (d - g[j]).max(0.0).powf(1.5));
+    let n: [f64; 2] = std::array::from_fn(|j| k[j] * pow15((d - g[j]).max(0.0)));
     let s = n[0] + n[1];
     if s > 0.0 {
         [n[0] / s, n[1] / s]
@@ -243,17 +260,20 @@ pub fn solve_wheelset(
                 eta: creep.eta,
                 phi_per_m: creep.phi_per_m,
             };
-            let forces = cm
-                .model
-                .forces_at_speed(
-                    &patch,
-                    &c,
-                    cm.mu,
-                    &cm.material,
-                    &mut scratch.fastsim,
-                    motion.speed_mps,
-                )
-                .map_err(|e| ContactFailure::Patch(*wheel, e.to_string()))?;
+            let forces = match &cm.table {
+                Some(t) => t.forces(&patch, &c, cm.mu, &cm.material),
+                None => cm
+                    .model
+                    .forces_at_speed(
+                        &patch,
+                        &c,
+                        cm.mu,
+                        &cm.material,
+                        &mut scratch.fastsim,
+                        motion.speed_mps,
+                    )
+                    .map_err(|e| ContactFailure::Patch(*wheel, e.to_string()))?,
+            };
             let t = tangential_vector(&a, &forces);
             t_fz += t[2];
             t_mx += cross(a.r, t)[0] + forces.mz_nm * a.n[0];
@@ -322,4 +342,37 @@ fn empty_wheel() -> WheelResult {
 
 fn tangential_vector(a: &ContactAxes, f: &Forces) -> [f64; 3] {
     std::array::from_fn(|k| f.fx_n * a.e1[k] + f.fy_n * a.e2[k])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::hertz_load_shares;
+
+    /// Equal points with equal gaps share equally (symmetry, exact).
+    #[test]
+    fn equal_points_share_equally() {
+        let s = hertz_load_shares([1e10, 1e10], [0.0, 0.0], 80e3);
+        assert!((s[0] - 0.5).abs() < 1e-14 && (s[1] - 0.5).abs() < 1e-14);
+    }
+
+    /// A second point whose gap exceeds the first point's approach under the whole load stays
+    /// unloaded: N = K δ^{3/2} → δ = (N/K)^{2/3} = 8.6e-5 m for 80 kN, K = 1e11.
+    #[test]
+    fn distant_second_point_carries_nothing() {
+        let s = hertz_load_shares([1e11, 1e11], [0.0, 1e-4], 80e3);
+        assert_eq!(s, [1.0, 0.0]);
+    }
+
+    /// The shares satisfy the common-approach condition: with Δ recovered from point 1,
+    /// K1 Δ^{3/2} + K2 (Δ − g2)^{3/2} = N to 1e-12 relative (the Newton iteration runs to
+    /// rounding).
+    #[test]
+    fn shares_have_a_common_approach() {
+        let (k, g, n) = ([1.3e11, 0.7e11], [0.0, 2e-5], 95e3);
+        let s = hertz_load_shares(k, g, n);
+        let d = (s[0] * n / k[0]).powf(2.0 / 3.0);
+        let total = k[0] * d.powf(1.5) + k[1] * (d - g[1]).max(0.0).powf(1.5);
+        assert!((total - n).abs() < 1e-12 * n, "{total} vs {n}");
+        assert!(s[1] > 0.05 && (s[0] + s[1] - 1.0).abs() < 1e-15);
+    }
 }

@@ -1,0 +1,78 @@
+use super::*;
+use crate::geometry::{RailPair, TableOptions, WheelsetProfiles};
+
+fn table() -> ContactTable {
+    let rails = RailPair::uic60((1.0f64 / 40.0).atan(), 1.435).unwrap();
+    let g =
+        GeometryTable::build(&WheelsetProfiles::s1002(), &rails, &TableOptions::default()).unwrap();
+    ContactTable::new(&g, &Material::default()).unwrap()
+}
+
+/// At a row the interpolant returns the row itself (Hermite basis: h00(0) = 1, others 0): z and
+/// roll to rounding.
+#[test]
+fn lookup_reproduces_the_rows() {
+    let t = table();
+    for (i, r) in t.rows.iter().enumerate().step_by(37) {
+        let s = t.lookup(-t.y_max_m + i as f64 * t.step_m);
+        assert!((s.z_m - r.z_m).abs() < 1e-15 && (s.roll_rad - r.roll_rad).abs() < 1e-15);
+    }
+}
+
+/// C¹ across the rows: just left and right of every row z, roll, dz/dY and dθ/dY agree (the
+/// Hermite pieces share value and slope there). The offset ±1e-14 m times the steepest slope
+/// (|dz/dY| ≈ 12 in the flange jump) or curvature (|z''| ≈ 3e6 1/m) bounds the differences by
+/// 3e-13 m and 6e-8; linear interpolation fails the slope check by the slope jump (up to 6).
+#[test]
+fn geometry_is_continuously_differentiable_across_rows() {
+    let t = table();
+    let eps = 1e-14;
+    let mut worst: f64 = 0.0;
+    for i in 1..t.rows.len() - 1 {
+        let y = -t.y_max_m + i as f64 * t.step_m;
+        let (a, b) = (t.lookup(y - eps), t.lookup(y + eps));
+        worst = worst
+            .max((a.dz_dy - b.dz_dy).abs())
+            .max((a.droll_dy - b.droll_dy).abs());
+        assert!((a.z_m - b.z_m).abs() < 1e-12, "z jumps at row {i}");
+    }
+    assert!(worst < 1e-6, "slope jump {worst}");
+}
+
+/// dz/dY and dθ/dY are the derivatives of the interpolated z and θ (not separate row
+/// differences): central differences over ±0.1 µm at mid-row (inside one cubic piece) agree
+/// with them to 1e-6 (O(h²) of a cubic whose third derivative is ≤ 1e8 1/m² here).
+#[test]
+fn slopes_are_the_derivatives_of_z_and_roll() {
+    let t = table();
+    let h = 1e-9;
+    for i in (0..t.rows.len() - 1).step_by(7) {
+        let y = -t.y_max_m + (i as f64 + 0.5) * t.step_m;
+        let (p, m, s) = (t.lookup(y + h), t.lookup(y - h), t.lookup(y));
+        let fz = (p.z_m - m.z_m) / (2.0 * h);
+        let fr = (p.roll_rad - m.roll_rad) / (2.0 * h);
+        assert!((fz - s.dz_dy).abs() < 1e-6, "y {y}: {fz} vs {}", s.dz_dy);
+        assert!(
+            (fr - s.droll_dy).abs() < 1e-6,
+            "y {y}: {fr} vs {}",
+            s.droll_dy
+        );
+    }
+}
+
+/// A point matched across two rows moves smoothly: its rolling radius at mid-row lies within
+/// the rows' range widened by the Hermite overshoot bound (h/8 · slope change) — a cubic
+/// through the rows, not a jump to some other point.
+#[test]
+fn matched_points_interpolate_between_their_rows() {
+    let t = table();
+    let (i, w) = (300 + 37, 0.5);
+    let y = -t.y_max_m + (i as f64 + w) * t.step_m;
+    let s = t.lookup(y);
+    let (ra, rb) = (&t.rows[i].wheels[0], &t.rows[i + 1].wheels[0]);
+    let r = s.wheels[0].points[0].unwrap().geometry.rolling_radius_m;
+    let r0 = ra.points[0].unwrap().geometry.rolling_radius_m;
+    let r1 = rb.points[0].unwrap().geometry.rolling_radius_m;
+    let (lo, hi) = (r0.min(r1), r0.max(r1));
+    assert!(r > lo - 1e-7 && r < hi + 1e-7, "{r} outside [{lo}, {hi}]");
+}

@@ -1,0 +1,209 @@
+//! FASTSIM tabulated in Kalker's normalised creepages, for the right-hand side of the equations
+//! of motion (the recorded samples and the wear stage still run FASTSIM directly).
+//!
+//! FASTSIM on an ellipse a × b with the elliptic pressure scaled to N is, in the coordinates
+//! x/a, y/b and the traction scaled by μp0 (p0 = 3N/(2πab)), a function of four numbers only:
+//! the ellipse ratio g = a/b and the normalised creepages
+//! `X = 3 C11 G ξ / (8 μ p0)`, `Y = 3 C22 G η / (8 μ p0)`, `Φ = 4 C23 G b φ / (π √g μ p0)`
+//! (the flexibilities L1 = 8a/(3 C11 G), L2 = 8a/(3 C22 G), L3 = π a √g / (4 C23 G) divided into
+//! a ξ, a η and a b φ; the lateral spin term carries g/2 · Φ). So is its result
+//! `Fx/(μN), Fy/(μN), Mz/(μNa)` — for the same cell grid, exactly, not approximately
+//! (Kalker 1982; the grid is fixed in normalised coordinates). The table stores these three on a
+//! grid in ln g and in u = X/(1 + |X|) (likewise Y, Φ), which is dense where the force is linear
+//! in the creepage and reaches into full slip; values are multilinear between nodes, so the
+//! interpolant is exact wherever FASTSIM is linear in the creepages and continuous everywhere.
+//! Symmetries halve it twice: reversing all creepages reverses all forces, and mirroring the
+//! patch (η, φ → −η, −φ) keeps Fx and reverses Fy, Mz; so X, Y ≥ 0 are stored. Creepages beyond
+//! the last node (deep full slip) are scaled down along their own direction onto it.
+//! Nodes are computed on first use (each is a pure function of its indices, so the order of
+//! filling cannot change a result, and reruns stay bit-identical); a run visits a small part of
+//! the four-dimensional grid. A table is kept once per (ν, grid) in a process and shared.
+
+use crate::contact::{
+    ContactError, Creepages, FastsimWorkspace, Forces, HertzPatch, Material, fastsim,
+    kalker_coefficients,
+};
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// Ellipse ratios a/b spanned: conformal tread contact (0.3) to the flange (flank 25).
+const G_RANGE: (f64, f64) = (0.25, 32.0);
+/// Nodes in g, geometrically spaced (factor √2); the weights are linear in g, in which the
+/// lateral spin term (g/2 · Φ) is linear.
+const NG: usize = 15;
+/// Nodes in u ∈ [0, U_MAX] for X and Y (and 2·NU − 1 in [−U_MAX, U_MAX] for Φ).
+const NU: usize = 21;
+/// Last node of u = c/(1 + c): c = 24, well into full slip (saturation near c ≈ 1).
+const U_MAX: f64 = 0.96;
+
+/// Node count in Φ.
+const NP: usize = 2 * NU - 1;
+
+/// The normalised FASTSIM table for one Poisson ratio and cell grid.
+#[derive(Debug)]
+pub struct CreepTable {
+    mat: Material,
+    /// `[fx/(μN), fy/(μN), mz/(μNa)]` at node (g, X, Y, Φ), Φ fastest; filled on first use.
+    values: Vec<OnceLock<[f64; 3]>>,
+    /// FASTSIM workspace for filling nodes.
+    fill: Mutex<FastsimWorkspace>,
+    /// Nodes filled so far.
+    filled: std::sync::atomic::AtomicUsize,
+}
+
+/// Ellipse ratio of node i.
+fn g_node(i: usize) -> f64 {
+    (G_RANGE.0.ln() + (G_RANGE.1 / G_RANGE.0).ln() * i as f64 / (NG - 1) as f64).exp()
+}
+
+fn u_of(c: f64) -> f64 {
+    c / (1.0 + c.abs())
+}
+
+fn c_of(u: f64) -> f64 {
+    u / (1.0 - u.abs())
+}
+
+/// Index and weight of `x` on `n` uniform nodes over [lo, hi] (clamped).
+fn locate(x: f64, lo: f64, hi: f64, n: usize) -> (usize, f64) {
+    let t = ((x - lo) / (hi - lo) * (n - 1) as f64).clamp(0.0, (n - 1) as f64);
+    let i = (t as usize).min(n - 2);
+    (i, t - i as f64)
+}
+
+/// Normalised creepages (X, Y, Φ) and Kalker's ratio g of a patch (module doc).
+fn normalise(patch: &HertzPatch, c: &Creepages, mu: f64, mat: &Material) -> (f64, [f64; 3]) {
+    let g = patch.a_m / patch.b_m;
+    let k = kalker_coefficients(g, mat.poisson_ratio);
+    let s = mat.shear_modulus_pa() / (mu * patch.p0_pa);
+    (
+        g,
+        [
+            0.375 * k.c11 * s * c.xi,
+            0.375 * k.c22 * s * c.eta,
+            4.0 * k.c23 * s * patch.b_m * c.phi_per_m / (std::f64::consts::PI * g.sqrt()),
+        ],
+    )
+}
+
+impl CreepTable {
+    /// An empty table for FASTSIM on an nx × ny grid (nodes are filled on first use).
+    pub fn new(mat: &Material, nx: usize, ny: usize) -> Result<Self, ContactError> {
+        Ok(Self {
+            mat: *mat,
+            values: (0..NG * NU * NU * NP).map(|_| OnceLock::new()).collect(),
+            fill: Mutex::new(FastsimWorkspace::new(nx, ny)?),
+            filled: std::sync::atomic::AtomicUsize::new(0),
+        })
+    }
+
+    /// Number of nodes computed so far.
+    pub fn filled_nodes(&self) -> usize {
+        self.filled.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// FASTSIM at node (ig, ix, iy, ip): a patch of ratio g (b = 5 mm, N = 50 kN, μ = 0.3; any
+    /// other gives the same normalised result) with the node's normalised creepages.
+    fn node_value(&self, ig: usize, ix: usize, iy: usize, ip: usize) -> [f64; 3] {
+        let (b, n, mu) = (5e-3, 50e3, 0.3);
+        let g = g_node(ig);
+        let a = g * b;
+        let patch = HertzPatch {
+            a_m: a,
+            b_m: b,
+            p0_pa: 3.0 * n / (2.0 * std::f64::consts::PI * a * b),
+            approach_m: 0.0,
+            normal_load_n: n,
+        };
+        let one = Creepages {
+            xi: 1.0,
+            eta: 1.0,
+            phi_per_m: 1.0,
+        };
+        let (_, unit) = normalise(&patch, &one, mu, &self.mat);
+        let node = |i: usize| c_of(U_MAX * i as f64 / (NU - 1) as f64);
+        let creep = Creepages {
+            xi: node(ix) / unit[0],
+            eta: node(iy) / unit[1],
+            phi_per_m: c_of(U_MAX * (ip as f64 / (NU - 1) as f64 - 1.0)) / unit[2],
+        };
+        let mut ws = self.fill.lock().unwrap_or_else(|e| e.into_inner());
+        self.filled
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        // The node patch and creepages are finite and valid by construction.
+        match fastsim(&patch, &creep, mu, &self.mat, &mut ws) {
+            Ok(f) => [f.fx_n / (mu * n), f.fy_n / (mu * n), f.mz_nm / (mu * n * a)],
+            Err(_) => [f64::NAN; 3],
+        }
+    }
+
+    fn value(&self, ig: usize, ix: usize, iy: usize, ip: usize) -> &[f64; 3] {
+        self.values[((ig * NU + ix) * NU + iy) * NP + ip]
+            .get_or_init(|| self.node_value(ig, ix, iy, ip))
+    }
+
+    /// The table for (ν, grid), built on first use and shared for the process.
+    pub fn shared(mat: &Material, nx: usize, ny: usize) -> Result<Arc<Self>, ContactError> {
+        type Cache = Mutex<Vec<((u64, usize, usize), Arc<CreepTable>)>>;
+        static CACHE: OnceLock<Cache> = OnceLock::new();
+        let key = (mat.poisson_ratio.to_bits(), nx, ny);
+        let mut cache = CACHE
+            .get_or_init(|| Mutex::new(Vec::new()))
+            .lock()
+            .unwrap_or_else(|e| e.into_inner());
+        if let Some((_, t)) = cache.iter().find(|(k, _)| *k == key) {
+            return Ok(t.clone());
+        }
+        let t = Arc::new(Self::new(mat, nx, ny)?);
+        cache.push((key, t.clone()));
+        Ok(t)
+    }
+
+    /// Creep forces of a patch (same signs and frame as [`fastsim`]); `mat` must carry the
+    /// Poisson ratio the table was built for (its shear modulus may differ).
+    pub fn forces(&self, patch: &HertzPatch, c: &Creepages, mu: f64, mat: &Material) -> Forces {
+        if patch.normal_load_n <= 0.0 || patch.a_m <= 0.0 || patch.b_m <= 0.0 {
+            return Forces::default();
+        }
+        debug_assert!(mat.poisson_ratio == self.mat.poisson_ratio);
+        let (g, mut q) = normalise(patch, c, mu, mat);
+        // Symmetries (module doc): X ≥ 0 by full reversal, then Y ≥ 0 by mirroring.
+        let s_all = if q[0] < 0.0 { -1.0 } else { 1.0 };
+        q.iter_mut().for_each(|v| *v *= s_all);
+        let s_mirror = if q[1] < 0.0 { -1.0 } else { 1.0 };
+        q[1] *= s_mirror;
+        q[2] *= s_mirror;
+        let cmax = c_of(U_MAX);
+        let over = q.iter().fold(0.0f64, |m, v| m.max(v.abs())) / cmax;
+        if over > 1.0 {
+            q.iter_mut().for_each(|v| *v /= over);
+        }
+        let (ig, _) = locate(g.ln(), G_RANGE.0.ln(), G_RANGE.1.ln(), NG);
+        let wg = ((g - g_node(ig)) / (g_node(ig + 1) - g_node(ig))).clamp(0.0, 1.0);
+        let (ix, wx) = locate(u_of(q[0]), 0.0, U_MAX, NU);
+        let (iy, wy) = locate(u_of(q[1]), 0.0, U_MAX, NU);
+        let (ip, wp) = locate(u_of(q[2]), -U_MAX, U_MAX, NP);
+        let mut out = [0.0; 3];
+        for (dg, fg) in [(0, 1.0 - wg), (1, wg)] {
+            for (dx, fx) in [(0, 1.0 - wx), (1, wx)] {
+                for (dy, fy) in [(0, 1.0 - wy), (1, wy)] {
+                    let (gi, xi, yi) = (ig + dg, ix + dx, iy + dy);
+                    let (v0, v1) = (self.value(gi, xi, yi, ip), self.value(gi, xi, yi, ip + 1));
+                    let f = fg * fx * fy;
+                    for k in 0..3 {
+                        out[k] += f * (v0[k] + wp * (v1[k] - v0[k]));
+                    }
+                }
+            }
+        }
+        let n = mu * patch.normal_load_n;
+        Forces {
+            fx_n: s_all * n * out[0],
+            fy_n: s_all * s_mirror * n * out[1],
+            mz_nm: s_all * s_mirror * n * patch.a_m * out[2],
+        }
+    }
+}
+
+#[cfg(test)]
+#[path = "creep_table_tests.rs"]
+mod tests;
