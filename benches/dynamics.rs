@@ -1,5 +1,7 @@
 //! Benchmarks of the equations of motion: one right-hand side evaluation of the suspended
-//! wheelset and of the Y25 wagon in a curve, and a suspended-wheelset run over 200 m.
+//! wheelset and of the Y25 wagon in a curve, a suspended-wheelset run over 200 m, and the
+//! issue's speed case: the suspended wheelset over the whole reference line at 40 m/s with the
+//! track's irregularities (default integrator; 33.85 s simulated, so 500× real time is 67.7 ms).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::Path;
@@ -7,7 +9,7 @@ use std::time::Duration;
 use wheelwear::dynamics::scenario::Scenario;
 use wheelwear::dynamics::{RunOptions, simulate};
 use wheelwear::geometry::TableOptions;
-use wheelwear::track::Track;
+use wheelwear::track::{Irregularity, IrregularityOptions, Track};
 
 fn scenario(vehicle: &str) -> Scenario {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -41,6 +43,33 @@ fn bench(c: &mut Criterion) {
                 &sys,
                 &RunOptions {
                     distance_m: 200.0,
+                    ..RunOptions::default()
+                },
+                &mut |_| {},
+            )
+            .expect("run")
+        })
+    });
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let model = wheelwear::vehicle::load_vehicle(&root.join("vehicles/wheelset.toml"), &[])
+        .expect("vehicle");
+    let track = Track::from_file(&root.join("tracks/reference-line.toml")).expect("track");
+    let irr = Irregularity::from_csv(
+        track
+            .irregularity_path()
+            .expect("the reference line names its irregularities"),
+        &IrregularityOptions::default(),
+    )
+    .expect("irregularities");
+    let sc = Scenario::new(model, track, Some(irr), TableOptions::default()).expect("scenario");
+    let lap = sc.track.length_m();
+    g.bench_function("wheelset reference line at 40 m/s", |b| {
+        b.iter(|| {
+            let sys = sc.system(40.0, 0.0).expect("system");
+            simulate(
+                &sys,
+                &RunOptions {
+                    distance_m: lap,
                     ..RunOptions::default()
                 },
                 &mut |_| {},

@@ -28,8 +28,8 @@ pub struct SimulateArgs {
     /// Sample interval of the history (ms).
     #[arg(long, default_value_t = 5.0)]
     pub sample_ms: f64,
-    /// Integrator: tsit45 (explicit, default), bdf, esdirk34.
-    #[arg(long, default_value = "tsit45")]
+    /// Integrator: bdf (implicit, default), tsit45 (explicit), esdirk34.
+    #[arg(long, default_value = "bdf")]
     pub integrator: String,
     /// Relative tolerance of the integrator.
     #[arg(long, default_value_t = 1e-4)]

@@ -27,13 +27,17 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 /// Ellipse ratios a/b spanned: conformal tread contact (0.3) to the flange (flank 25).
 const G_RANGE: (f64, f64) = (0.25, 32.0);
-/// Nodes in g, geometrically spaced (factor √2); the weights are linear in g, in which the
-/// lateral spin term (g/2 · Φ) is linear.
-const NG: usize = 15;
+/// Nodes in g, geometrically spaced (factor 1.19); the weights are linear in g, in which the
+/// lateral spin term (g/2 · Φ) is linear. (With factor √2 the run over the reference line
+/// had T·γ 1 % and 1-m-averaged creep forces 6 % off direct FASTSIM; with 1.19, 0.5 % and 2 %,
+/// the size of the change from refining FASTSIM itself from 10×10 to 20×20.)
+const NG: usize = 29;
 /// Nodes in u ∈ [0, U_MAX] for X and Y (and 2·NU − 1 in [−U_MAX, U_MAX] for Φ).
 const NU: usize = 21;
-/// Last node of u = c/(1 + c): c = 24, well into full slip (saturation near c ≈ 1).
-const U_MAX: f64 = 0.96;
+/// Scale of the node map c = C_MAP · u/(1 − |u|) (nodes dense below it).
+const C_MAP: f64 = 0.5;
+/// Last node: c = 24.5, well into full slip (saturation near c ≈ 1).
+const U_MAX: f64 = 0.98;
 
 /// Node count in Φ.
 const NP: usize = 2 * NU - 1;
@@ -42,8 +46,9 @@ const NP: usize = 2 * NU - 1;
 #[derive(Debug)]
 pub struct CreepTable {
     mat: Material,
-    /// `[fx/(μN), fy/(μN), mz/(μNa)]` at node (g, X, Y, Φ), Φ fastest; filled on first use.
-    values: Vec<OnceLock<[f64; 3]>>,
+    /// `[fx/(μN), fy/(μN), mz/(μNa)]` at node (g, X, Y, Φ), Φ fastest; filled on first use
+    /// (f32: 6e-8 relative, far below the interpolation error; halves the 17 MB).
+    values: Vec<OnceLock<[f32; 3]>>,
     /// FASTSIM workspace for filling nodes.
     fill: Mutex<FastsimWorkspace>,
     /// Nodes filled so far.
@@ -56,11 +61,11 @@ fn g_node(i: usize) -> f64 {
 }
 
 fn u_of(c: f64) -> f64 {
-    c / (1.0 + c.abs())
+    c / (C_MAP + c.abs())
 }
 
 fn c_of(u: f64) -> f64 {
-    u / (1.0 - u.abs())
+    C_MAP * u / (1.0 - u.abs())
 }
 
 /// Index and weight of `x` on `n` uniform nodes over [lo, hi] (clamped).
@@ -103,7 +108,7 @@ impl CreepTable {
 
     /// FASTSIM at node (ig, ix, iy, ip): a patch of ratio g (b = 5 mm, N = 50 kN, μ = 0.3; any
     /// other gives the same normalised result) with the node's normalised creepages.
-    fn node_value(&self, ig: usize, ix: usize, iy: usize, ip: usize) -> [f64; 3] {
+    fn node_value(&self, ig: usize, ix: usize, iy: usize, ip: usize) -> [f32; 3] {
         let (b, n, mu) = (5e-3, 50e3, 0.3);
         let g = g_node(ig);
         let a = g * b;
@@ -131,12 +136,16 @@ impl CreepTable {
             .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         // The node patch and creepages are finite and valid by construction.
         match fastsim(&patch, &creep, mu, &self.mat, &mut ws) {
-            Ok(f) => [f.fx_n / (mu * n), f.fy_n / (mu * n), f.mz_nm / (mu * n * a)],
-            Err(_) => [f64::NAN; 3],
+            Ok(f) => [
+                (f.fx_n / (mu * n)) as f32,
+                (f.fy_n / (mu * n)) as f32,
+                (f.mz_nm / (mu * n * a)) as f32,
+            ],
+            Err(_) => [f32::NAN; 3],
         }
     }
 
-    fn value(&self, ig: usize, ix: usize, iy: usize, ip: usize) -> &[f64; 3] {
+    fn value(&self, ig: usize, ix: usize, iy: usize, ip: usize) -> &[f32; 3] {
         self.values[((ig * NU + ix) * NU + iy) * NP + ip]
             .get_or_init(|| self.node_value(ig, ix, iy, ip))
     }
@@ -190,7 +199,8 @@ impl CreepTable {
                     let (v0, v1) = (self.value(gi, xi, yi, ip), self.value(gi, xi, yi, ip + 1));
                     let f = fg * fx * fy;
                     for k in 0..3 {
-                        out[k] += f * (v0[k] + wp * (v1[k] - v0[k]));
+                        let (a, b) = (f64::from(v0[k]), f64::from(v1[k]));
+                        out[k] += f * (a + wp * (b - a));
                     }
                 }
             }

@@ -83,7 +83,7 @@ fn table_is_as_accurate_as_fastsim_into_full_slip() {
     );
 }
 
-/// At a node the table returns FASTSIM's own value (times μN; to rounding).
+/// At a node the table returns FASTSIM's own value (times μN; to the f32 storage, 1e-7).
 #[test]
 fn table_is_exact_at_its_nodes() {
     let (t, mat) = (table(), steel());
@@ -108,7 +108,7 @@ fn table_is_exact_at_its_nodes() {
     let f = t.forces(&p, &c, 0.3, &mat);
     let mut ws = FastsimWorkspace::new(10, 10).unwrap();
     let d = fastsim(&p, &c, 0.3, &mat, &mut ws).unwrap();
-    let tol = 1e-9 * 0.3 * 70e3;
+    let tol = 1e-6 * 0.3 * 70e3;
     assert!(
         (f.fx_n - d.fx_n).abs() < tol && (f.fy_n - d.fy_n).abs() < tol,
         "{f:?} vs {d:?}"
@@ -147,7 +147,7 @@ fn table_keeps_fastsims_symmetries() {
         0.3,
         &mat,
     );
-    let tol = 1e-12 * 0.3 * 80e3;
+    let tol = 1e-12 * 0.3 * 80e3; // same nodes and weights: the f32 values cancel exactly
     assert!((f.fx_n + r.fx_n).abs() < tol && (f.fy_n + r.fy_n).abs() < tol);
     assert!((f.mz_nm + r.mz_nm).abs() < tol * 6e-3);
     assert!((f.fx_n - m.fx_n).abs() < tol && (f.fy_n + m.fy_n).abs() < tol);

@@ -4,6 +4,7 @@
 
 pub mod contact_table;
 pub mod creep_table;
+pub mod fd_jacobian;
 pub mod history;
 pub mod kinematics;
 pub mod scenario;

@@ -1,9 +1,10 @@
 //! Time integration of a [`System`] with diffsol's BDF method (variable order and step, dense
-//! output), sampling the history at a fixed interval by interpolation and watching for failures:
+//! output; finite-difference Jacobian with f(x) reused across its columns), sampling the history at a fixed interval by interpolation and watching for failures:
 //! a wheelset beyond the flange, a contact that cannot be solved, flange climb (Nadal's Y/Q limit
 //! exceeded over a set distance), or a collapse of the step size. Any of them stops the run with
 //! an error naming t, s and the wheel, and keeps the history recorded so far.
 
+use super::fd_jacobian::FdJacobian;
 use super::history::{Sample, TimeHistory, sample_from};
 use super::kinematics::Wheel;
 use super::system::{Counters, RhsFailure, System};
@@ -15,11 +16,12 @@ use std::time::Instant;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Integrator {
-    /// Tsitouras 5(4) explicit Runge–Kutta: robust across the contact-geometry jumps (default).
+    /// Tsitouras 5(4) explicit Runge–Kutta: stability-limited to h ≈ 3.5/|λ_max| ≈ 1.7 ms by
+    /// the creep-damped spin and lateral/yaw modes (λ ≈ −1400 … −2100 1/s at 40 m/s).
     Tsit45,
-    /// Variable-order BDF with a finite-difference Jacobian: larger steps on smooth stretches,
-    /// but its Newton iteration can accept spurious states where the contact geometry jumps
-    /// (two-point contact hand-over), so it is not the default.
+    /// Variable-order BDF with a finite-difference Jacobian (default): unaffected by the stiff
+    /// creep modes, its step is set by the accuracy of the slow motion and the irregularity
+    /// forcing; needs the C¹ contact table (a kink every 0.05 mm row capped it near 1 ms).
     Bdf,
     /// ESDIRK 3(4), implicit single-step.
     Esdirk34,
@@ -38,6 +40,16 @@ impl Integrator {
         }
     }
 }
+
+/// Default absolute tolerances (position m/rad, velocity m/s and rad/s, spin excess rad/s),
+/// chosen by accuracy against a tight Tsit45 run of the same model over the reference line at
+/// 40 m/s with irregularities: T·γ sums within 0.5 % per wheel, lateral displacement within
+/// 0.17 mm (1 % RMS), creep forces averaged over 1 m within 6 % (RMS; the sample-by-sample RMS,
+/// 12 %, is dominated by the two-point tread hand-over, where 0.02 mm of Y moves kilonewtons
+/// between the points). In creepage terms: 1e-3 m/s of lateral velocity is 2.5e-5 of η at
+/// 40 m/s, 1e-2 rad/s of spin 1.1e-4 of ξ — the latter only momentarily: the spin relaxes in
+/// 0.5 ms onto the torque balance. The 100× tighter `1e-7, 1e-5, 1e-4` cost 5× the steps.
+pub const DEFAULT_ATOL: [f64; 3] = [1e-5, 1e-3, 1e-2];
 
 /// Options of one run.
 #[derive(Debug, Clone)]
@@ -65,14 +77,14 @@ pub struct RunOptions {
 impl Default for RunOptions {
     fn default() -> Self {
         Self {
-            integrator: Integrator::Tsit45,
+            integrator: Integrator::Bdf,
             distance_m: 100.0,
             sample_interval_s: 0.005,
             initial_lateral_m: 0.0,
             rtol: 1e-4,
-            atol_position_m: 1e-7,
-            atol_velocity_mps: 1e-5,
-            atol_spin_rad_s: 1e-4,
+            atol_position_m: DEFAULT_ATOL[0],
+            atol_velocity_mps: DEFAULT_ATOL[1],
+            atol_spin_rad_s: DEFAULT_ATOL[2],
             derailment_distance_m: 2.0,
         }
     }
@@ -160,6 +172,11 @@ pub struct RunResult {
     pub simulated_s: f64,
     /// Integrator steps.
     pub steps: u64,
+    /// Jacobians formed by the implicit integrators (finite differences, n + 1 right-hand
+    /// sides each).
+    pub jacobian_evaluations: u64,
+    /// Right-hand side evaluations spent on recording samples (included in `counters`).
+    pub sample_evaluations: u64,
     /// Right-hand side counters.
     pub counters: Counters,
     /// Wall time per stage.
@@ -263,6 +280,8 @@ pub fn simulate(
         history: TimeHistory::default(),
         simulated_s: 0.0,
         steps: 0,
+        jacobian_evaluations: 0,
+        sample_evaluations: 0,
         counters: Counters::default(),
         timing: Timing::default(),
     };
@@ -277,13 +296,16 @@ pub fn simulate(
             start,
         ));
     }
+    let fd = FdJacobian::new(atol.iter().map(|a| 1e3 * a).collect());
     let build = OdeBuilder::<NalgebraMat<f64>>::new()
         .rtol(opts.rtol)
         .atol(atol)
         .h0(1e-4)
         .rhs_implicit(
             |x: &[f64], _p: &[f64], t: f64, dx: &mut [f64]| sys.rhs(x, t, dx),
-            |x: &[f64], _p: &[f64], t: f64, v: &[f64], jv: &mut [f64]| sys.jv(x, t, v, jv),
+            |x: &[f64], _p: &[f64], t: f64, v: &[f64], jv: &mut [f64]| {
+                fd.borrow_mut().product(sys, x, t, v, jv)
+            },
         )
         .init(
             |_p: &[f64], _t: f64, x: &mut [f64]| x.copy_from_slice(&x0),
@@ -304,10 +326,21 @@ pub fn simulate(
             }
         };
     }
-    match opts.integrator {
+    let outcome = match opts.integrator {
         Integrator::Tsit45 => run_with!(problem.tsit45()),
         Integrator::Bdf => run_with!(problem.bdf::<NalgebraLU<f64>>()),
         Integrator::Esdirk34 => run_with!(problem.esdirk34::<NalgebraLU<f64>>()),
+    };
+    let jacobians = fd.borrow().jacobians;
+    match outcome {
+        Ok(mut r) => {
+            r.jacobian_evaluations = jacobians;
+            Ok(r)
+        }
+        Err(mut f) => {
+            f.partial.jacobian_evaluations = jacobians;
+            Err(f)
+        }
     }
 }
 
@@ -346,6 +379,7 @@ where
      -> Result<(), DynamicsError> {
         let t0 = Instant::now();
         let _ = sys.take_failure();
+        result.sample_evaluations += 1;
         let detail = sys.detail(x, t);
         let s = sys.s_at(t);
         if let Some(f) = sys.take_failure() {
