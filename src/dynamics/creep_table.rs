@@ -35,9 +35,9 @@ const NG: usize = 29;
 /// Nodes in u ∈ [0, U_MAX] for X and Y (and 2·NU − 1 in [−U_MAX, U_MAX] for Φ).
 const NU: usize = 21;
 /// Scale of the node map c = C_MAP · u/(1 − |u|) (nodes dense below it).
-const C_MAP: f64 = 0.5;
-/// Last node: c = 24.5, well into full slip (saturation near c ≈ 1).
-const U_MAX: f64 = 0.98;
+const C_MAP: f64 = 1.0;
+/// Last node: c = 24, well into full slip (saturation near c ≈ 1).
+const U_MAX: f64 = 0.96;
 
 /// Node count in Φ.
 const NP: usize = 2 * NU - 1;
