@@ -1,6 +1,7 @@
 //! Y25 wagon checks (issue 8): static equilibrium, straight running, the elasto-plastic Lenoir
-//! bound over a run, linear stability in stick, the friction level's effect on the limit cycle,
-//! and tare vs laden Y/Q in a curve. Each run is short (≤ 400 m) to keep the suite fast.
+//! bound over a run, linear stability in stick, the friction level's and the side bearers'
+//! effect on the limit cycle, curving in R500 (leading axle under-radial at the flange root),
+//! and tare vs laden Y/Q in a curve. Each run is short (≤ 450 m) to keep the suite fast.
 
 use std::path::Path;
 use wheelwear::dynamics::scenario::Scenario;
@@ -130,9 +131,10 @@ fn lenoir_force_never_exceeds_mu_times_spring_force_over_a_run() {
 }
 
 /// Linearised about the centred state the links stick, so the model is a set of springs: the
-/// laden wagon's largest hunting growth rate is negative at 40 m/s (linear critical speed above
-/// it: 60.8 m/s measured), the tare wagon too, and the growth rate does not depend on μ_L (no
-/// slip in a linearisation). 1e-9 1/s: the finite-difference Jacobian's rounding.
+/// laden wagon's largest hunting growth rate is negative at 40 m/s (linear critical speed
+/// 116 m/s measured with the clamped longitudinal guide; it is unstable at 120), the tare wagon
+/// too, and the growth rate does not depend on μ_L (no slip in a linearisation). 1e-9 1/s: the
+/// finite-difference Jacobian's rounding.
 #[test]
 fn linear_stability_in_stick_is_above_40_mps_and_independent_of_mu() {
     let laden = scenario("y25.toml", "straight-1km.toml", false, &[]);
@@ -144,11 +146,11 @@ fn linear_stability_in_stick_is_above_40_mps_and_independent_of_mu() {
         "y25.toml",
         "straight-1km.toml",
         false,
-        &["primary.axlebox.lenoir_coefficient=[0.06,0.05,0.05]"],
+        &["primary.axlebox.lenoir_coefficient=[0.125,0.05,0.05]"],
     );
     let h40 = linear_growth_rate(&half, 40.0).unwrap();
     assert!((h40 - g40).abs() < 1e-9, "{h40} vs {g40}");
-    assert!(linear_growth_rate(&laden, 70.0).unwrap() > 0.0);
+    assert!(linear_growth_rate(&laden, 120.0).unwrap() > 0.0);
 }
 
 /// Peak-to-peak lateral motion of wheelset 1 over the last quarter of a run (m).
@@ -159,25 +161,76 @@ fn tail_swing_m(r: &RunResult) -> f64 {
     hi - lo
 }
 
-/// The friction level decides the large-amplitude behaviour: started 5 mm off centre at
-/// 35 m/s on ideal straight track the laden wagon settles into a limit cycle (≈ 9.6 mm peak to
-/// peak) with the file's μ_L, while with μ_L halved the oscillation dies out (0.02 mm). So
-/// halving μ_L *raises* the nonlinear critical speed here: the lateral coefficient is the one
-/// that matters (halving μ_x or μ_z alone keeps the cycle, halving μ_y alone removes it).
+/// The shoe friction damps the large-amplitude motion: started 5 mm off centre at 35 m/s on
+/// ideal straight track the laden wagon's oscillation dies out with the file's μ (0.12 mm peak
+/// to peak in the last quarter), while with the shoe friction halved (μ_y, μ_z 0.10 → 0.05; the
+/// x entry is the shoe preload, a geometry ratio, and is kept) the leading bogie settles into a
+/// limit cycle (6.4 mm): halving μ lowers the nonlinear critical speed (both decay at 32 m/s).
 /// Thresholds 3 mm / 1 mm sit far from both measured values.
 #[test]
-fn halving_lenoir_mu_removes_the_35_mps_limit_cycle() {
+fn halving_lenoir_mu_brings_a_limit_cycle_at_35_mps() {
     let base = scenario("y25.toml", "straight-1km.toml", false, &[]);
     let swing = tail_swing_m(&run(&base, 35.0, 300.0, 5e-3));
-    assert!(swing > 3e-3, "no limit cycle with the file's μ: {swing}");
+    assert!(swing < 1e-3, "limit cycle with the file's μ: {swing}");
     let half = scenario(
         "y25.toml",
         "straight-1km.toml",
         false,
-        &["primary.axlebox.lenoir_coefficient=[0.06,0.05,0.05]"],
+        &["primary.axlebox.lenoir_coefficient=[0.25,0.05,0.05]"],
     );
     let swing = tail_swing_m(&run(&half, 35.0, 300.0, 5e-3));
-    assert!(swing < 1e-3, "limit cycle with μ halved: {swing}");
+    assert!(swing > 3e-3, "no limit cycle with μ halved: {swing}");
+}
+
+/// Bogie hunting is held by the side bearers' friction torque: with the earlier side bearers
+/// (15 kN × μ 0.20: 5.1 kN·m instead of 12.8 kN·m) the same 35 m/s, 5 mm start grows into a
+/// flange-to-flange limit cycle (≈ 10 mm peak to peak measured; 0.12 mm with the file's
+/// values, previous test). Threshold 3 mm: far from both.
+#[test]
+fn weak_side_bearers_let_the_bogies_hunt_at_35_mps() {
+    let weak = scenario(
+        "y25.toml",
+        "straight-1km.toml",
+        false,
+        &[
+            "secondary.bowl.side_bearer_preload_n=15000",
+            "secondary.bowl.side_bearer_friction=0.2",
+        ],
+    );
+    let swing = tail_swing_m(&run(&weak, 35.0, 300.0, 5e-3));
+    assert!(swing > 3e-3, "no hunting with weak side bearers: {swing}");
+}
+
+/// Curving in the R500 curve (left-hand, 120 mm cant) at 33.3 m/s (120 km/h, the Y25's top
+/// service speed; 219 mm cant deficiency): in the curve body (s 200–440 m) the leading wheelset
+/// runs under-radial (angle of attack α = −ψ in a left-hand curve, positive when the outer
+/// wheel's flange leads) with a larger α than the trailing one (measured +0.94 vs −1.59 mrad:
+/// the clamped guides keep the wheelsets nearly parallel to the frame, 2a/R = 3.6 mrad apart in
+/// the rigid limit), and its outer (right) wheel sits at the flange root: contact angle above
+/// 0.3 rad (measured 0.43; the tread's is below 0.12 rad for |y| < 4.5 mm) and the outer wheel
+/// carries the larger Y/Q of the two wheels of ws1.
+#[test]
+fn r500_leading_wheelset_runs_under_radial_at_the_flange_root() {
+    let sc = scenario("y25.toml", "curve-r500.toml", false, &[]);
+    let r = run(&sc, 33.3, 450.0, 0.0);
+    let body: Vec<_> = r
+        .history
+        .samples
+        .iter()
+        .filter(|s| s.s_m > 200.0 && s.s_m < 440.0)
+        .collect();
+    assert!(body.len() > 100);
+    let n = body.len() as f64;
+    let aoa = |w: usize| -body.iter().map(|s| s.wheelsets[w].yaw_rad).sum::<f64>() / n;
+    let (a1, a2) = (aoa(0), aoa(1));
+    assert!(a1 > 0.0 && a1 > a2 + 1e-3, "AoA ws1 {a1}, ws2 {a2}");
+    for s in &body {
+        let outer = &s.wheelsets[0].wheels[1];
+        let inner = &s.wheelsets[0].wheels[0];
+        let delta = outer.points[0].map_or(0.0, |p| p.contact_angle_rad);
+        assert!(delta > 0.3, "s = {}: outer contact angle {delta}", s.s_m);
+        assert!(outer.y_n / outer.q_n > inner.y_n.abs() / inner.q_n);
+    }
 }
 
 /// Tare vs laden in the R500 curve at 25 m/s (left-hand: outer = right wheel): the leading

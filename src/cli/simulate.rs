@@ -261,7 +261,7 @@ fn figures(out: &Path, h: &TimeHistory) -> anyhow::Result<()> {
 }
 
 /// The wagon's overview: angle of attack and lateral displacement of every wheelset, Y/Q of the
-/// leading wheelset's outer wheel (left in left-hand curves, right in right-hand ones; the
+/// leading wheelset's outer wheel (right in left-hand curves, κ > 0; left in right-hand ones; the
 /// larger of the two on straight track), the Lenoir friction of the leading wheelset's
 /// axleboxes, and the curvature beneath.
 fn wagon_figure(h: &TimeHistory) -> Figure {
@@ -274,9 +274,9 @@ fn wagon_figure(h: &TimeHistory) -> Figure {
             let yq = |i: usize| w[i].y_n / w[i].q_n.max(1.0);
             let k = x.curvature_1_per_m;
             let v = if k > 1e-6 {
-                yq(0)
-            } else if k < -1e-6 {
                 yq(1)
+            } else if k < -1e-6 {
+                yq(0)
             } else {
                 yq(0).max(yq(1))
             };

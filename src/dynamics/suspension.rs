@@ -8,7 +8,9 @@
 //! - `Y25Axlebox`: nested coil springs with a bilinear vertical characteristic (inner springs
 //!   engage beyond a compression), linear parallel stiffness (spring shear, link pendulum) in x
 //!   and y, and in parallel with it the Lenoir link: per direction x, y, z a stick spring in
-//!   series with a Coulomb slider bounded by μ_L,k × the vertical spring force, as the
+//!   series with a Coulomb slider bounded by μ_L,k × the vertical spring force (in x, the link
+//!   presses the shoe on the axlebox face and the box against its guide, so μ_L,x is the shoe
+//!   preload ratio N / F_z and the element clamps the box up to N), as the
 //!   regularised elasto-plastic element of `dynamics::lenoir` (one internal state each), plus a
 //!   lateral bump stop beyond the clearance. The link presses the friction shoe on the
 //!   axlebox's vertical face, so the friction also damps the vertical spring motion — the

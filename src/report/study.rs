@@ -377,11 +377,7 @@ pub fn write_study_report(
             ));
         }
         let h: Vec<&str> = h.iter().map(String::as_str).collect();
-        write_csv(
-            &dir.join("tables/max_depth.csv"),
-            &h,
-            depth_rows,
-        )?;
+        write_csv(&dir.join("tables/max_depth.csv"), &h, depth_rows)?;
         tables.push((
             "Maximum wear depth per wheel".to_string(),
             "tables/max_depth.csv".to_string(),

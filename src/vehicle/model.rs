@@ -97,8 +97,9 @@ pub struct Y25Axlebox {
     pub inner_stiffness_n_per_m: f64,
     /// Compression at which the inner springs engage (m).
     pub inner_engage_compression_m: f64,
-    /// Lenoir friction coefficients (longitudinal, lateral, vertical): friction bound =
-    /// μ_L × spring force.
+    /// Lenoir coefficients (longitudinal, lateral, vertical): slider bound = coefficient ×
+    /// spring force. x is the shoe's normal direction, so its entry is the shoe preload ratio
+    /// N / F_z (the axlebox is clamped up to N); y and z are the shoe friction μ_shoe·N / F_z.
     pub lenoir_coefficient: [f64; 3],
     /// Stick stiffness in series with the Lenoir slider, x, y, z (N/m).
     pub stick_stiffness_n_per_m: [f64; 3],
