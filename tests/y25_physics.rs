@@ -234,9 +234,10 @@ fn r500_leading_wheelset_runs_under_radial_at_the_flange_root() {
 }
 
 /// Tare vs laden in the R500 curve at 25 m/s (left-hand: outer = right wheel): the leading
-/// outer wheel's Y/Q is higher tare (0.121) than laden (0.078) because the guiding forces are
-/// set by the suspension's yaw/lateral stiffness and the creep saturation, which do not scale
-/// with the load, while Q falls to a quarter. Required: tare ≥ 1.2 × laden (measured 1.55).
+/// outer wheel's Y/Q is higher tare (0.259) than laden (0.185) because the guiding forces are
+/// set by the suspension's yaw stiffness, the bogie's yaw friction (side bearers, load
+/// independent) and the creep saturation, which do not scale with the load, while Q falls to a
+/// quarter. Required: tare ≥ 1.2 × laden (measured 1.40).
 #[test]
 fn tare_leading_outer_wheel_has_higher_y_over_q_than_laden_in_r500() {
     let mean_yq = |file: &str| {
