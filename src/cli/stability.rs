@@ -86,8 +86,9 @@ pub fn run(a: StabilityArgs) -> anyhow::Result<()> {
     let vc = critical_speed(&speeds, 0.05, &mut growth);
     let mut nonlinear = None;
     if !a.linear_only {
-        // A limit cycle survives if the last quarter of a run from a large offset still swings
-        // by more than 1 mm peak to peak.
+        // A limit cycle survives if, over the last quarter of a run from a large offset, some
+        // wheelset still swings by more than 1 mm peak to peak (on a wagon one bogie may hunt
+        // while the other is quiet).
         let sustained = |v: f64| -> anyhow::Result<bool> {
             let sys = sc.system(v, 0.0)?;
             let opts = RunOptions {
@@ -102,21 +103,35 @@ pub fn run(a: StabilityArgs) -> anyhow::Result<()> {
             };
             let h = &r.history.samples;
             let tail = &h[h.len() * 3 / 4..];
-            let ys = tail.iter().map(|s| s.wheelsets[0].y_m);
-            let (lo, hi) = ys.fold((f64::MAX, f64::MIN), |m, y| (m.0.min(y), m.1.max(y)));
-            Ok(hi - lo > 1e-3)
+            let n = tail.first().map_or(0, |s| s.wheelsets.len());
+            Ok((0..n).any(|w| {
+                let ys = tail.iter().map(|s| s.wheelsets[w].y_m);
+                let (lo, hi) = ys.fold((f64::MAX, f64::MIN), |m, y| (m.0.min(y), m.1.max(y)));
+                hi - lo > 1e-3
+            }))
         };
-        let (mut lo, mut hi) = (speeds[0], *speeds.last().expect("non-empty"));
-        if sustained(hi)? {
-            if sustained(lo)? {
-                nonlinear = Some(lo);
-            } else {
-                while hi - lo > 0.25 {
-                    let mid = 0.5 * (lo + hi);
-                    if sustained(mid)? { hi = mid } else { lo = mid }
-                }
-                nonlinear = Some(0.5 * (lo + hi));
+        // Instability need not be monotonic in speed (a friction-damped wagon can hunt in a band
+        // and run quietly above it), so the lowest sustaining speed is bracketed by an ascending
+        // coarse scan of 8 speeds, then bisected to 0.25 m/s.
+        let (v0, v1) = (speeds[0], *speeds.last().expect("non-empty"));
+        let coarse: Vec<f64> = (0..8).map(|i| v0 + (v1 - v0) * i as f64 / 7.0).collect();
+        let mut prev: Option<f64> = None;
+        for &v in &coarse {
+            if sustained(v)? {
+                nonlinear = Some(match prev {
+                    None => v,
+                    Some(p) => {
+                        let (mut lo, mut hi) = (p, v);
+                        while hi - lo > 0.25 {
+                            let mid = 0.5 * (lo + hi);
+                            if sustained(mid)? { hi = mid } else { lo = mid }
+                        }
+                        0.5 * (lo + hi)
+                    }
+                });
+                break;
             }
+            prev = Some(v);
         }
     }
     write_csv(
