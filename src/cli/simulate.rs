@@ -309,7 +309,7 @@ fn wagon_figure(h: &TimeHistory) -> Figure {
         "Wagon: angle of attack, lateral displacement, leading outer Y/Q, Lenoir friction",
         panel(
             s,
-            "angle of attack (mrad)",
+            "ψ (mrad); AoA = −ψ in left curve",
             per_wheelset(h, |w| w.yaw_rad * 1e3, "yaw"),
         ),
     )
