@@ -20,6 +20,10 @@ use super::{GeometryError, Side, invalid};
 /// at a contact jump.
 pub const JUMP_ACCEPT_M: f64 = 1e-6;
 
+/// Contact angle (rad) above which a contact point is on the flange (the dynamics' flange
+/// threshold); the second point of a wheel is preferably on the other part (tread vs flange).
+pub const FLANGE_ANGLE_RAD: f64 = 0.5;
+
 /// Options of the contact search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SearchOptions {
@@ -352,11 +356,25 @@ impl ContactSearch {
             n_points: 1,
             points: [self.point(side, g, &m, 0.0), ContactPoint::EMPTY],
         };
-        let second = scan.mins[1..scan.n].iter().find(|q| {
+        let candidate = |q: &&Minimum| {
             q.edge.is_none()
                 && (q.yp - m.yp).abs() > 1e-3
                 && q.h - m.h <= self.opts.second_point_tol_m
-        });
+        };
+        // Two-point contact is a tread and a flange patch. A worn wheel that has become nearly
+        // conformal to the rail offers several minima within the tolerance on the same part
+        // (four on the worn flange of a 1:20 wheel, 3–7 mm apart, all within 0.04 mm): they are
+        // one wide patch, and taking the next-lowest of them as the second point dropped the
+        // tread, so the whole wheel load acted along the flange normal — whose line passes
+        // ~0.02 m from the wheelset centre — and the roll balance asked the other wheel for a
+        // negative load. So the second point is the lowest candidate on the other part
+        // (flange: δ > FLANGE_ANGLE_RAD), and the next-lowest only when there is none.
+        let flange = |q: &Minimum| q.slope.atan() > FLANGE_ANGLE_RAD;
+        let second = scan.mins[1..scan.n]
+            .iter()
+            .filter(candidate)
+            .find(|q| flange(q) != flange(&m))
+            .or_else(|| scan.mins[1..scan.n].iter().find(candidate));
         if let Some(q) = second {
             wc.n_points = 2;
             wc.points[1] = self.point(side, g, q, (q.h - m.h).max(0.0));

@@ -13,8 +13,10 @@
 use super::setup::PlacedRail;
 use crate::profile::Profile;
 
-/// At most this many local minima are kept per scan (the lowest ones).
-pub(crate) const MAX_MINIMA: usize = 4;
+/// At most this many local minima are kept per scan (the lowest ones). 8, not 4: a worn,
+/// nearly conformal flange alone can offer four minima within 0.04 mm, which crowded the
+/// tread minimum out of the scan (the second-point choice in `search` needs to see it).
+pub(crate) const MAX_MINIMA: usize = 8;
 
 /// |z''| below this (1/m) counts as flat: transverse radius beyond 10 km → `f64::INFINITY`.
 pub(crate) const FLAT_CURVATURE_PER_M: f64 = 1e-4;
