@@ -52,7 +52,8 @@ pub struct RunOptions {
     pub initial_lateral_m: f64,
     /// Relative tolerance of the integrator.
     pub rtol: f64,
-    /// Distance over which Nadal's limit must be exceeded to count as flange climb (m).
+    /// Distance over which Nadal's limit must be exceeded to count as flange climb, and over
+    /// which a wheel may stay lifted (Q = 0) before the run stops (m).
     pub derailment_distance_m: f64,
 }
 
@@ -323,6 +324,9 @@ where
     let mu = sys.contact.mu;
     let nw = sys.model.wheelsets.len();
     let mut over_limit_m = vec![[0.0f64; 2]; nw];
+    // Distance each wheel has been lifted (no loaded point, Q = 0) without interruption: a
+    // brief unloading is physical, a lift sustained over the derailment distance stops the run.
+    let mut lifted_m = vec![[0.0f64; 2]; nw];
     let mut next_k: u64 = 0;
     let mut sampling = 0.0;
     let mut record = |x: &[f64],
@@ -341,6 +345,22 @@ where
         for (w, ws) in sample.wheelsets.iter().enumerate() {
             for (i, wh) in ws.wheels.iter().enumerate() {
                 let wheel = if i == 0 { Wheel::Left } else { Wheel::Right };
+                if wh.points.iter().all(Option::is_none) {
+                    lifted_m[w][i] += v * opts.sample_interval_s;
+                    if lifted_m[w][i] >= opts.derailment_distance_m {
+                        return Err(DynamicsError::Contact {
+                            t_s: t,
+                            s_m: s,
+                            wheel: label(w, wheel),
+                            what: format!(
+                                "wheel lift (Q = 0) sustained over {:.1} m",
+                                lifted_m[w][i]
+                            ),
+                        });
+                    }
+                } else {
+                    lifted_m[w][i] = 0.0;
+                }
                 let angle = wh
                     .points
                     .iter()

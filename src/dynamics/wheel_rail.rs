@@ -11,6 +11,14 @@
 //! N^{2/3} growth to within the small load change). Two points on one wheel (tread + flange) share
 //! its load elastically: both points see the same approach Δ of the wheel, N_j = K_j (Δ − g_j)^{3/2}
 //! with the Hertz constants K_j and the rigid gaps g_j from the geometry table.
+//!
+//! Wheel lift: the wheel–rail contact is unilateral (N ≥ 0). Where the 2×2 solve asks a wheel
+//! for a negative load, that wheel is lifted: N = 0, no creep forces, and the other wheel carries
+//! the vertical balance alone (`N_o = b_z / n_z,o`). The roll balance is then not met: the rigid
+//! geometry fixes the roll as a function of Y, so the unbalanced moment (which in reality tips
+//! the wheelset about the loaded contact) is not integrated — acceptable for a brief unloading,
+//! which is why the run stops only on a lift sustained over a distance (see `simulate`). Both
+//! wheels lifted (net upward load) is a failure at once.
 
 // Index loops over fixed-size coordinate arrays read clearer than zipped iterators here.
 #![allow(clippy::needless_range_loop)]
@@ -78,6 +86,8 @@ pub struct WheelResult {
     pub y_n: f64,
     /// Vertical wheel load Q (N).
     pub q_n: f64,
+    /// The wheel is lifted (its load from the vertical/roll balance would be negative; Q = 0).
+    pub lifted: bool,
 }
 
 /// Why a contact evaluation failed.
@@ -204,30 +214,46 @@ pub fn solve_wheelset(
         }
         (fz, mx)
     };
-    let solve2 = |shares: [[f64; 2]; 2], t_fz: f64, t_mx: f64| {
+    // The 2×2 vertical/roll solve with the unilateral condition N ≥ 0 (module doc): a wheel
+    // whose load would be negative is lifted and the other one meets the vertical balance alone.
+    // `lifted`: a wheel already lifted in the first pass stays lifted in the second.
+    let solve2 = |shares: [[f64; 2]; 2], t_fz: f64, t_mx: f64, lifted: Option<usize>| {
         let (a11, a21) = unit(0, shares[0]);
         let (a12, a22) = unit(1, shares[1]);
         let b1 = loads.inertia_z_n - loads.fz_n - t_fz;
         let b2 = loads.inertia_roll_nm - loads.mx_nm - t_mx;
         let det = a11 * a22 - a12 * a21;
-        [(b1 * a22 - a12 * b2) / det, (a11 * b2 - a21 * b1) / det]
+        let n = [(b1 * a22 - a12 * b2) / det, (a11 * b2 - a21 * b1) / det];
+        if lifted.is_none() && n[0] > 0.0 && n[1] > 0.0 {
+            return Ok(n);
+        }
+        let lift = lifted.unwrap_or(if n[0] <= n[1] { 0 } else { 1 });
+        let n_other = b1 / [a12, a11][lift];
+        if n_other > 0.0 {
+            let mut out = [0.0; 2];
+            out[1 - lift] = n_other;
+            Ok(out)
+        } else {
+            Err(ContactFailure::WheelLift(sides[lift].0, n[lift]))
+        }
     };
     let mut shares = [
         load_shares(sides[0].1, static_wheel_load_n),
         load_shares(sides[1].1, static_wheel_load_n),
     ];
-    let n_first = solve2(shares, 0.0, 0.0);
+    let n_first = solve2(shares, 0.0, 0.0, None)?;
     shares = [
         load_shares(sides[0].1, n_first[0]),
         load_shares(sides[1].1, n_first[1]),
     ];
-    let n_first = solve2(shares, 0.0, 0.0);
+    let n_first = solve2(shares, 0.0, 0.0, None)?;
+    let lifted_first = (0..2).find(|&i| n_first[i] <= 0.0);
     // Creep forces with the first loads.
     let mut res: [[Option<PointResult>; 2]; 2] = [[None; 2]; 2];
     let (mut t_fz, mut t_mx) = (0.0, 0.0);
     for (i, (wheel, wc)) in sides.iter().enumerate() {
         if n_first[i] <= 0.0 {
-            return Err(ContactFailure::WheelLift(*wheel, n_first[i]));
+            continue; // lifted: no contact forces
         }
         for (j, p) in wc.points.iter().enumerate() {
             let Some(p) = p else { continue };
@@ -267,14 +293,16 @@ pub fn solve_wheelset(
             });
         }
     }
-    let n_final = solve2(shares, t_fz, t_mx);
+    let n_final = solve2(shares, t_fz, t_mx, lifted_first)?;
     let mut out = [empty_wheel(), empty_wheel()];
     for (i, (wheel, _)) in sides.iter().enumerate() {
-        if n_final[i] <= 0.0 {
-            return Err(ContactFailure::WheelLift(*wheel, n_final[i]));
+        let w = &mut out[i];
+        // A wheel lifted in either pass carries nothing in this evaluation.
+        if n_first[i] <= 0.0 || n_final[i] <= 0.0 {
+            w.lifted = true;
+            continue;
         }
         let scale = n_final[i] / n_first[i];
-        let w = &mut out[i];
         for j in 0..2 {
             if let Some(mut r) = res[i][j] {
                 r.normal_n *= scale;
@@ -317,6 +345,7 @@ fn empty_wheel() -> WheelResult {
         axle_torque_nm: 0.0,
         y_n: 0.0,
         q_n: 0.0,
+        lifted: false,
     }
 }
 
