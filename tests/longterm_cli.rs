@@ -219,20 +219,32 @@ fn config_file_settings_apply_and_flags_override_them() {
     assert_eq!(s["rail_inclination"], "1:20");
 }
 
-/// A wheelset pushed 9.5 mm off-centre lifts a wheel at once: the error names the iteration,
-/// the distance and the wheel, and the initial checkpoint stays.
+/// A wheelset entering a 150 m curve without cant at 40 m/s (10.7 m/s² unbalanced lateral
+/// acceleration) lifts its inner wheel for good: the error names the iteration, the distance
+/// and the wheel, and the initial checkpoint stays. (This used to start the wheelset 9.5 mm
+/// off-centre on its flange; with the tread point kept at flange contact that wheelset slides
+/// back to the centre, as it should, so it is no derailment.)
 #[test]
 fn derailment_names_iteration_distance_and_wheel() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("d");
+    let track = dir.path().join("tight.toml");
+    std::fs::write(
+        &track,
+        "name = \"tight-curve\"\n\
+         [[segment]]\ntype = \"straight\"\nlength_m = 20\n\
+         [[segment]]\ntype = \"clothoid\"\nlength_m = 10\n\
+         [[segment]]\ntype = \"curve\"\nlength_m = 200\nradius_m = 150\nsuperelevation_mm = 0\n",
+    )
+    .unwrap();
     let o = wheelwear(&[
         "wear",
         "--track",
-        "tracks/straight-1km.toml",
+        track.to_str().unwrap(),
         "--irregularities",
         "none",
-        "--initial-lateral-mm",
-        "9.5",
+        "--speed-mps",
+        "40",
         "--lap-m",
         "100",
         "--multiplier",
@@ -244,7 +256,7 @@ fn derailment_names_iteration_distance_and_wheel() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
     assert!(
-        err.contains("iteration 1 at 0.000 km") && err.contains("wheel 1R"),
+        err.contains("iteration 1 at 0.000 km") && err.contains("wheel 1L"),
         "{err}"
     );
     assert!(out.join("checkpoint/state.json").is_file());
