@@ -70,7 +70,8 @@ pub struct RunOptions {
     pub atol_velocity_mps: f64,
     /// Absolute tolerance of the spin excess (rad/s).
     pub atol_spin_rad_s: f64,
-    /// Distance over which Nadal's limit must be exceeded to count as flange climb (m).
+    /// Distance over which Nadal's limit must be exceeded to count as flange climb, and over
+    /// which a wheel may stay lifted (Q = 0) before the run stops (m).
     pub derailment_distance_m: f64,
 }
 
@@ -370,6 +371,9 @@ where
     let nadal: Vec<[f64; 2]> = (0..nw)
         .map(|w| std::array::from_fn(|i| nadal_limit(sys.flange_angle_rad(w, i), mu)))
         .collect();
+    // Distance each wheel has been lifted (no loaded point, Q = 0) without interruption: a
+    // brief unloading is physical, a lift sustained over the derailment distance stops the run.
+    let mut lifted_m = vec![[0.0f64; 2]; nw];
     let mut next_k: u64 = 0;
     let mut sampling = 0.0;
     let mut record = |x: &[f64],
@@ -389,6 +393,22 @@ where
         for (w, ws) in sample.wheelsets.iter().enumerate() {
             for (i, wh) in ws.wheels.iter().enumerate() {
                 let wheel = if i == 0 { Wheel::Left } else { Wheel::Right };
+                if wh.points.iter().all(Option::is_none) {
+                    lifted_m[w][i] += v * opts.sample_interval_s;
+                    if lifted_m[w][i] >= opts.derailment_distance_m {
+                        return Err(DynamicsError::Contact {
+                            t_s: t,
+                            s_m: s,
+                            wheel: label(w, wheel),
+                            what: format!(
+                                "wheel lift (Q = 0) sustained over {:.1} m",
+                                lifted_m[w][i]
+                            ),
+                        });
+                    }
+                } else {
+                    lifted_m[w][i] = 0.0;
+                }
                 let angle = wh
                     .points
                     .iter()
