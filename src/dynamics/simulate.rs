@@ -51,6 +51,13 @@ impl Integrator {
 /// 0.5 ms onto the torque balance. The 100× tighter `1e-7, 1e-5, 1e-4` cost 5× the steps.
 pub const DEFAULT_ATOL: [f64; 3] = [1e-5, 1e-3, 1e-2];
 
+/// Default absolute tolerance of the friction states q = F/R (fraction of the reference load R,
+/// the element's static normal load): 1e-4 R is ≈ 8 N on a Y25 Lenoir link (R ≈ 84 kN laden),
+/// 0.1 % of its lateral bound μ·R = 8.4 kN. These states sit after the spins in the state
+/// vector; with the spin's 1e-2 they were allowed 840 N of error and the recorded elastic
+/// Lenoir force ran 6 % over its bound μ·N (t = 6.43 s of the Y25 reference-line test).
+pub const DEFAULT_ATOL_FRICTION: f64 = 1e-4;
+
 /// Options of one run.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
@@ -70,6 +77,9 @@ pub struct RunOptions {
     pub atol_velocity_mps: f64,
     /// Absolute tolerance of the spin excess (rad/s).
     pub atol_spin_rad_s: f64,
+    /// Absolute tolerance of the friction-element states q = F/R (dimensionless: a fraction of
+    /// the element's reference load R, see `dynamics::lenoir`).
+    pub atol_friction: f64,
     /// Distance over which Nadal's limit must be exceeded to count as flange climb, and over
     /// which a wheel may stay lifted (Q = 0) before the run stops (m).
     pub derailment_distance_m: f64,
@@ -86,6 +96,7 @@ impl Default for RunOptions {
             atol_position_m: DEFAULT_ATOL[0],
             atol_velocity_mps: DEFAULT_ATOL[1],
             atol_spin_rad_s: DEFAULT_ATOL[2],
+            atol_friction: DEFAULT_ATOL_FRICTION,
             derailment_distance_m: 2.0,
         }
     }
@@ -272,8 +283,10 @@ pub fn simulate(
                 opts.atol_position_m
             } else if i < 2 * l.nq {
                 opts.atol_velocity_mps
-            } else {
+            } else if l.spin.contains(&i) {
                 opts.atol_spin_rad_s
+            } else {
+                opts.atol_friction
             }
         })
         .collect();
