@@ -10,8 +10,10 @@
 //! `Fx/(μN), Fy/(μN), Mz/(μNa)` — for the same cell grid, exactly, not approximately
 //! (Kalker 1982; the grid is fixed in normalised coordinates). The table stores these three on a
 //! grid in ln g and in u = X/(1 + |X|) (likewise Y, Φ), which is dense where the force is linear
-//! in the creepage and reaches into full slip; values are multilinear between nodes, so the
-//! interpolant is exact wherever FASTSIM is linear in the creepages and continuous everywhere.
+//! in the creepage and reaches into full slip; values are multilinear in (g, X, Y, Φ) between nodes (the
+//! weights linear in the creepages, not in u), so the interpolant is exact wherever FASTSIM is
+//! linear in the creepages — Kalker's linear coefficients at small creepage — and continuous
+//! everywhere.
 //! Symmetries halve it twice: reversing all creepages reverses all forces, and mirroring the
 //! patch (η, φ → −η, −φ) keeps Fx and reverses Fy, Mz; so X, Y ≥ 0 are stored. Creepages beyond
 //! the last node (deep full slip) are scaled down along their own direction onto it.
@@ -73,6 +75,17 @@ fn locate(x: f64, lo: f64, hi: f64, n: usize) -> (usize, f64) {
     let t = ((x - lo) / (hi - lo) * (n - 1) as f64).clamp(0.0, (n - 1) as f64);
     let i = (t as usize).min(n - 2);
     (i, t - i as f64)
+}
+
+/// Interval and weight of creepage `c` on the `n` nodes uniform in u over [lo, U_MAX]: the
+/// interval is found in u, the weight is linear in c itself, so the interpolant is linear in
+/// the creepage between nodes and exact where FASTSIM is (a weight linear in u made the slope
+/// at zero creepage — Kalker's linear coefficients — 1/(1 − u₁) ≈ 5 % too steep).
+fn locate_c(c: f64, lo: f64, n: usize) -> (usize, f64) {
+    let (i, _) = locate(u_of(c), lo, U_MAX, n);
+    let node = |j: usize| c_of(lo + (U_MAX - lo) * j as f64 / (n - 1) as f64);
+    let (c0, c1) = (node(i), node(i + 1));
+    (i, ((c - c0) / (c1 - c0)).clamp(0.0, 1.0))
 }
 
 /// Normalised creepages (X, Y, Φ) and Kalker's ratio g of a patch (module doc).
@@ -188,9 +201,9 @@ impl CreepTable {
         }
         let (ig, _) = locate(g.ln(), G_RANGE.0.ln(), G_RANGE.1.ln(), NG);
         let wg = ((g - g_node(ig)) / (g_node(ig + 1) - g_node(ig))).clamp(0.0, 1.0);
-        let (ix, wx) = locate(u_of(q[0]), 0.0, U_MAX, NU);
-        let (iy, wy) = locate(u_of(q[1]), 0.0, U_MAX, NU);
-        let (ip, wp) = locate(u_of(q[2]), -U_MAX, U_MAX, NP);
+        let (ix, wx) = locate_c(q[0], 0.0, NU);
+        let (iy, wy) = locate_c(q[1], 0.0, NU);
+        let (ip, wp) = locate_c(q[2], -U_MAX, NP);
         let mut out = [0.0; 3];
         for (dg, fg) in [(0, 1.0 - wg), (1, wg)] {
             for (dx, fx) in [(0, 1.0 - wx), (1, wx)] {

@@ -184,3 +184,44 @@ fn full_slip_gives_mu_n() {
     .unwrap();
     assert!((f.fx_n.hypot(f.fy_n) - d.fx_n.hypot(d.fy_n)).abs() < 0.01 * 0.3 * 80e3);
 }
+
+/// At small creepage (ξ, η 1e-5 and 1e-4, bφ-equivalent spin) the table has Kalker's linear
+/// slope: it equals direct FASTSIM 10×10 to 1e-4 (FASTSIM is linear below the first node,
+/// X = 0.05, so linear-in-creepage weights reproduce it to the f32 storage) and Kalker's linear
+/// theory (F = −G ab C11 ξ, −G ab C22 η, −G (ab)^{3/2} C23 φ) within 1 % (direct FASTSIM's own
+/// 10×10 grid error is 0.5 %, 0.65 % for spin). The linear model's slope decides the linear
+/// critical speed; weights linear in u made it 4.5–5.5 % too steep.
+#[test]
+fn table_has_kalkers_linear_coefficients_at_small_creepage() {
+    let (t, mat) = (table(), steel());
+    let mut ws = FastsimWorkspace::new(10, 10).unwrap();
+    let gm = mat.shear_modulus_pa();
+    for g in [0.4, 1.0, 1.5, 3.0, 10.0] {
+        let n = 80e3;
+        let ab = 3.0 * n / (2.0 * std::f64::consts::PI * 1.2e9);
+        let p = patch((ab * g).sqrt(), (ab / g).sqrt(), n);
+        let k = kalker_coefficients(g, mat.poisson_ratio);
+        for s in [1e-5, 1e-4] {
+            let c = |xi, eta, phi_per_m| Creepages { xi, eta, phi_per_m };
+            let cases = [
+                (c(s, 0.0, 0.0), -gm * ab * k.c11 * s, true),
+                (c(0.0, s, 0.0), -gm * ab * k.c22 * s, false),
+                (
+                    c(0.0, 0.0, 100.0 * s),
+                    -gm * ab.powf(1.5) * k.c23 * 100.0 * s,
+                    false,
+                ),
+            ];
+            for (cr, linear, longitudinal) in cases {
+                let pick = |f: Forces| if longitudinal { f.fx_n } else { f.fy_n };
+                let ft = pick(t.forces(&p, &cr, 0.3, &mat));
+                let fd = pick(fastsim(&p, &cr, 0.3, &mat, &mut ws).unwrap());
+                assert!((ft / fd - 1.0).abs() < 1e-4, "g {g} {cr:?}: {ft} vs {fd}");
+                assert!(
+                    (ft / linear - 1.0).abs() < 0.01,
+                    "g {g} {cr:?}: {ft} vs {linear}"
+                );
+            }
+        }
+    }
+}
