@@ -104,7 +104,9 @@ fn straight_at_20_mps_wheelsets_stay_within_1_mm() {
 /// Over 200 m of the reference line with its irregularities at 20 m/s the integrated elastic
 /// Lenoir force (before the clamp) never exceeds μ_L × the vertical spring force in any
 /// direction of any axlebox. Tolerance 1e-3 relative + 1 N: the invariant |F| ≤ B holds for the
-/// exact ODE; the integrator's local error (rtol 1e-4 on a state of order 0.1) is below it. The
+/// exact ODE; the integrator's local error (rtol 1e-4 on a state of order 0.1, atol 1e-4 of the
+/// reference load) is below it (measured max |F|/B 0.9948; with the friction states at the
+/// spin's atol 1e-2 it was 1.0616, 518 N over at t = 6.43 s). The
 /// run must also reach slip (|F| > 0.9 B somewhere), else the check would be vacuous.
 #[test]
 fn lenoir_force_never_exceeds_mu_times_spring_force_over_a_run() {
@@ -132,7 +134,8 @@ fn lenoir_force_never_exceeds_mu_times_spring_force_over_a_run() {
 
 /// Linearised about the centred state the links stick, so the model is a set of springs: the
 /// laden wagon's largest hunting growth rate is negative at 40 m/s (linear critical speed
-/// 116 m/s measured with the clamped longitudinal guide; it is unstable at 120), the tare wagon
+/// 116 m/s measured with the clamped longitudinal guide — 115.9 with the creep table, 116.1 with
+/// direct FASTSIM; growth −0.014 1/s at 110, +0.008 at 120; it is unstable at 120), the tare wagon
 /// too, and the growth rate does not depend on μ_L (no slip in a linearisation). 1e-9 1/s: the
 /// finite-difference Jacobian's rounding.
 #[test]
@@ -163,10 +166,13 @@ fn tail_swing_m(r: &RunResult) -> f64 {
 
 /// The shoe friction damps the large-amplitude motion: started 5 mm off centre at 35 m/s on
 /// ideal straight track the laden wagon's oscillation dies out with the file's μ (0.12 mm peak
-/// to peak in the last quarter), while with the shoe friction halved (μ_y, μ_z 0.10 → 0.05; the
+/// to peak in the last quarter; 0.20 mm with the default BDF, 0.25 with Tsit45 at rtol 1e-7),
+/// while with the shoe friction halved (μ_y, μ_z 0.10 → 0.05; the
 /// x entry is the shoe preload, a geometry ratio, and is kept) the leading bogie settles into a
-/// limit cycle (6.4 mm): halving μ lowers the nonlinear critical speed (both decay at 32 m/s).
-/// Thresholds 3 mm / 1 mm sit far from both measured values.
+/// limit cycle (6.4 mm; 6.6 tight Tsit45): halving μ lowers the nonlinear critical speed (both
+/// decay at 32 m/s). Thresholds 3 mm / 1 mm sit far from both measured values. (The cycle was
+/// missed, 0.1 mm, while the friction states had the spin's absolute tolerance 1e-2 of their
+/// reference load: the integrator's error then exceeded the shoe's friction margin.)
 #[test]
 fn halving_lenoir_mu_brings_a_limit_cycle_at_35_mps() {
     let base = scenario("y25.toml", "straight-1km.toml", false, &[]);
@@ -204,11 +210,14 @@ fn weak_side_bearers_let_the_bogies_hunt_at_35_mps() {
 /// Curving in the R500 curve (left-hand, 120 mm cant) at 33.3 m/s (120 km/h, the Y25's top
 /// service speed; 219 mm cant deficiency): in the curve body (s 200–440 m) the leading wheelset
 /// runs under-radial (angle of attack α = −ψ in a left-hand curve, positive when the outer
-/// wheel's flange leads) with a larger α than the trailing one (measured +0.94 vs −1.59 mrad:
-/// the clamped guides keep the wheelsets nearly parallel to the frame, 2a/R = 3.6 mrad apart in
-/// the rigid limit), and its outer (right) wheel sits at the flange root: contact angle above
-/// 0.3 rad (measured 0.43; the tread's is below 0.12 rad for |y| < 4.5 mm) and the outer wheel
-/// carries the larger Y/Q of the two wheels of ws1.
+/// wheel's flange leads) with a larger α than the trailing one (measured +0.51 vs −1.62 mrad
+/// with the default BDF, +0.95 vs −1.60 with Tsit45 at rtol 1e-7 — α1 is the sensitive one:
+/// ws1's mean position at the flange root, −5.94 vs −6.03 mm, sets it; the clamped guides keep
+/// the wheelsets nearly parallel to the frame, 2a/R = 3.6 mrad apart in the rigid limit), and
+/// its outer (right) wheel sits at the flange root: contact angle above 0.3 rad (measured ≥ 0.40, 0.43 tight; the tread's is below 0.12 rad for
+/// |y| < 4.5 mm) and the outer wheel carries the larger Y/Q of the two wheels of ws1. (With the
+/// friction states at the spin's absolute tolerance, 1e-2 of their reference load, the Lenoir
+/// links drifted and ws1 ran over-radial, −0.56 vs −1.46 mrad, off the flange root at 0.12 rad.)
 #[test]
 fn r500_leading_wheelset_runs_under_radial_at_the_flange_root() {
     let sc = scenario("y25.toml", "curve-r500.toml", false, &[]);
