@@ -207,17 +207,18 @@ fn weak_side_bearers_let_the_bogies_hunt_at_35_mps() {
     assert!(swing > 3e-3, "no hunting with weak side bearers: {swing}");
 }
 
-/// Curving in the R500 curve (left-hand, 120 mm cant) at 33.3 m/s (120 km/h, the Y25's top
-/// service speed; 219 mm cant deficiency): in the curve body (s 200–440 m) the leading wheelset
-/// runs under-radial (angle of attack α = −ψ in a left-hand curve, positive when the outer
-/// wheel's flange leads) with a larger α than the trailing one (measured +0.51 vs −1.62 mrad
-/// with the default BDF, +0.95 vs −1.60 with Tsit45 at rtol 1e-7 — α1 is the sensitive one:
-/// ws1's mean position at the flange root, −5.94 vs −6.03 mm, sets it; the clamped guides keep
-/// the wheelsets nearly parallel to the frame, 2a/R = 3.6 mrad apart in the rigid limit), and
-/// its outer (right) wheel sits at the flange root: contact angle above 0.3 rad (measured ≥ 0.40, 0.43 tight; the tread's is below 0.12 rad for
-/// |y| < 4.5 mm) and the outer wheel carries the larger Y/Q of the two wheels of ws1. (With the
-/// friction states at the spin's absolute tolerance, 1e-2 of their reference load, the Lenoir
-/// links drifted and ws1 ran over-radial, −0.56 vs −1.46 mrad, off the flange root at 0.12 rad.)
+/// Curving in the R500 curve (left-hand, 120 mm cant) at 33.3 m/s (120 km/h, the Y25's top service
+/// speed; 219 mm cant deficiency): in the curve body (s 200–440 m) the leading wheelset runs
+/// under-radial (angle of attack α = −ψ in a left-hand curve, positive when the outer wheel's
+/// flange leads) with a larger α than the trailing one (measured +0.51 vs −1.62 mrad with the
+/// default BDF, +0.95 vs −1.60 with Tsit45 at rtol 1e-7 — α1 is the sensitive one: ws1's mean
+/// position at the flange root, −5.94 vs −6.03 mm, sets it; the clamped guides keep the wheelsets
+/// nearly parallel to the frame, 2a/R = 3.6 mrad apart in the rigid limit), and its outer (right)
+/// wheel sits at the flange root: contact angle above 0.3 rad (measured ≥ 0.40, 0.43 tight; the
+/// tread's is below 0.12 rad for |y| < 4.5 mm) and the outer wheel carries the larger Y/Q of the
+/// two wheels of ws1. (With the friction states at the spin's absolute tolerance, 1e-2 of their
+/// reference load, the Lenoir links drifted and ws1 ran over-radial, −0.56 vs −1.46 mrad, off the
+/// flange root at 0.12 rad.)
 #[test]
 fn r500_leading_wheelset_runs_under_radial_at_the_flange_root() {
     let sc = scenario("y25.toml", "curve-r500.toml", false, &[]);

@@ -9,9 +9,9 @@
 //! a ξ, a η and a b φ; the lateral spin term carries g/2 · Φ). So is its result
 //! `Fx/(μN), Fy/(μN), Mz/(μNa)` — for the same cell grid, exactly, not approximately
 //! (Kalker 1982; the grid is fixed in normalised coordinates). The table stores these three on a
-//! grid in ln g and in u = X/(1 + |X|) (likewise Y, Φ), which is dense where the force is linear
-//! in the creepage and reaches into full slip; values are multilinear in (g, X, Y, Φ) between nodes (the
-//! weights linear in the creepages, not in u), so the interpolant is exact wherever FASTSIM is
+//! grid in ln g and in u = X/(1 + |X|) (likewise Y, Φ), which is dense where the force is linear in
+//! the creepage and reaches into full slip; values are multilinear in (g, X, Y, Φ) between nodes
+//! (the weights linear in the creepages, not in u), so the interpolant is exact wherever FASTSIM is
 //! linear in the creepages — Kalker's linear coefficients at small creepage — and continuous
 //! everywhere.
 //! Symmetries halve it twice: reversing all creepages reverses all forces, and mirroring the
