@@ -12,6 +12,7 @@
 //! into the wheel. Forces act on the wheel with Kalker's signs (positive creepage → negative
 //! force). SI units throughout.
 
+pub mod conformal;
 pub mod creepage;
 pub mod elliptic;
 pub mod error;
@@ -21,6 +22,7 @@ pub mod kalker;
 pub mod material;
 pub mod model;
 
+pub use conformal::{BoundedPatch, ContactGap, contact_patch};
 pub use creepage::{
     Creepages, Side, WheelKinematics, creepages, linearised_creepages, try_creepages,
 };

@@ -8,9 +8,11 @@
 //! (lateral direction +1) and −y of the RIGHT wheel's (−1).
 
 use crate::contact::{
-    Creepages, FastsimWorkspace, HertzPatch, Material, PrincipalCurvatures, fastsim, hertz_patch,
+    ContactGap, Creepages, FastsimWorkspace, HertzPatch, Material, PrincipalCurvatures,
+    contact_patch, fastsim,
 };
 use crate::geometry::ContactPoint;
+use crate::geometry::RailPair;
 use crate::profile::Profile;
 use crate::wear::{PatchPlacement, PatchWear, WearAccumulator, WearLaw};
 
@@ -25,8 +27,15 @@ pub struct LoadedPoint {
     pub creep: Creepages,
 }
 
-/// Hertz patch of a point at load N, with the near-conformal fallback.
-pub fn patch_of(g: &ContactPoint, normal_n: f64, mat: &Material) -> Result<HertzPatch, String> {
+/// Hertz patch of a point at load N, with the near-conformal fallback and — given the wheel and
+/// the inclined rail profile — the interpenetration bound of [`crate::contact::conformal`] (the
+/// same call the dynamics' contact table makes).
+pub fn patch_of(
+    g: &ContactPoint,
+    normal_n: f64,
+    mat: &Material,
+    profiles: Option<(&Profile, &Profile)>,
+) -> Result<HertzPatch, String> {
     let curv = PrincipalCurvatures::from_geometry(
         g.rolling_radius_m,
         g.contact_angle_rad,
@@ -34,13 +43,15 @@ pub fn patch_of(g: &ContactPoint, normal_n: f64, mat: &Material) -> Result<Hertz
         g.rail_transverse_radius_m,
     )
     .map_err(|e| e.to_string())?;
-    match hertz_patch(normal_n, &curv, mat) {
-        Ok(p) => Ok(p),
-        Err(_) => {
-            let r = curv.regularised(0.05).map_err(|e| e.to_string())?;
-            hertz_patch(normal_n, &r, mat).map_err(|e| e.to_string())
-        }
-    }
+    let gap = profiles.map(|(wheel, rail)| ContactGap {
+        wheel,
+        y_wheel_m: g.y_wheel_m,
+        rail,
+        y_rail_m: g.y_rail_m,
+    });
+    contact_patch(normal_n, &curv, mat, gap.as_ref())
+        .map(|b| b.patch)
+        .map_err(|e| e.to_string())
 }
 
 /// Reusable evaluator: FASTSIM workspace, law, material, friction (no allocation per point).
@@ -53,6 +64,9 @@ pub struct PointWear {
     pub material: Material,
     /// Friction coefficient.
     pub mu: f64,
+    /// Inclined rail profiles (left, right) in the geometry's rail frame, for the conformal
+    /// patch bound; `None` (the default) uses the point's curvatures alone.
+    rails: Option<[Profile; 2]>,
 }
 
 impl PointWear {
@@ -68,7 +82,16 @@ impl PointWear {
             law,
             material,
             mu,
+            rails: None,
         })
+    }
+
+    /// Bounds every patch by the real wheel–rail gap on these rails (inclined as the geometry
+    /// places them), see [`crate::contact::conformal`].
+    pub fn set_rails(&mut self, rails: &RailPair) -> Result<(), String> {
+        let incl = |p: &Profile| p.rotated(rails.inclination_rad).map_err(|e| e.to_string());
+        self.rails = Some([incl(&rails.left)?, incl(&rails.right)?]);
+        Ok(())
     }
 
     /// Adds the wear of point `p` on wheel `side` (0 left, 1 right) of `profile` over
@@ -86,7 +109,8 @@ impl PointWear {
             return Ok(PatchWear::default());
         }
         let g = &p.geometry;
-        let patch = patch_of(g, p.normal_n, &self.material)?;
+        let rail = self.rails.as_ref().map(|r| (profile, &r[side]));
+        let patch = patch_of(g, p.normal_n, &self.material, rail)?;
         fastsim(&patch, &p.creep, self.mu, &self.material, &mut self.ws)
             .map_err(|e| e.to_string())?;
         let place = PatchPlacement {

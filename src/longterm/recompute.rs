@@ -48,7 +48,7 @@ pub fn from_search(w: &WheelContact, mat: &Material) -> Result<[Option<Candidate
         .take((w.n_points as usize).clamp(1, 2))
     {
         let g = w.points[j];
-        let p = patch_of(&g, N_REF, mat)?;
+        let p = patch_of(&g, N_REF, mat, None)?;
         *slot = Some(Candidate {
             geometry: g,
             hertz_constant: N_REF / p.approach_m.powf(1.5),

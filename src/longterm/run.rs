@@ -98,8 +98,9 @@ impl WearRun {
         let initial = to_profiles(&state.initial)?;
         let current = to_profiles(&state.current)?;
         let o = &state.options;
-        let pw = PointWear::new(o.fastsim_grid, o.law, sc.contact.material, sc.contact.mu)
+        let mut pw = PointWear::new(o.fastsim_grid, o.law, sc.contact.material, sc.contact.mu)
             .map_err(LongtermError::Invalid)?;
+        pw.set_rails(&sc.rails).map_err(LongtermError::Invalid)?;
         let wheels = Self::wheelsets(&sc, &current)?;
         Self::set_fresh(&mut sc, wheels, state.iteration, state.distance_m())?;
         let mut run = Self {
