@@ -28,8 +28,12 @@ use super::{GeometryError, Side, invalid};
 pub const JUMP_ACCEPT_M: f64 = 1e-6;
 
 /// Contact angle (rad) above which a contact point is on the flange (the dynamics' flange
-/// threshold); the second point of a wheel is preferably on the other part (tread vs flange).
+/// threshold).
 pub const FLANGE_ANGLE_RAD: f64 = 0.5;
+
+/// Contact angle (rad) below which a contact point is on the tread: the second point of a wheel
+/// is preferably on the other part (tread vs flange and flange root), see `wheel_contact`.
+pub const TREAD_ANGLE_RAD: f64 = 0.2;
 
 /// Options of the contact search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -273,9 +277,25 @@ impl ContactSearch {
             self.left.forget();
             self.right.forget();
         }
+        self.left.set_fine(false);
+        self.right.set_fine(false);
         let mut it = 0;
-        while it < self.opts.max_iterations {
+        let mut limit = self.opts.max_iterations;
+        while it < limit {
             it += 1;
+            if hi - lo < 1e-14 && !self.left.fine() {
+                // The bracket collapsed without convergence: F jumps by more than the SPEC's
+                // 1e-6 m, which a true minimum cannot do (it is continuous in θ) — a refinement
+                // found the higher of two minima in one half-bracket (`side::refine`). Restart
+                // once, cold, with the sampled refinement; it gets a fresh iteration budget.
+                self.left.set_fine(true);
+                self.right.set_fine(true);
+                self.left.forget();
+                self.right.forget();
+                tracking = false;
+                (lo, hi) = (-max, max);
+                limit = it + self.opts.max_iterations;
+            }
             let tracked = if tracking {
                 let l = self.left.track(y_m, th);
                 let r = self.right.track(-y_m, -th);
@@ -439,12 +459,17 @@ impl ContactSearch {
         // tread, so the whole wheel load acted along the flange normal — whose line passes
         // ~0.02 m from the wheelset centre — and the roll balance asked the other wheel for a
         // negative load. So the second point is the lowest candidate on the other part
-        // (flange: δ > FLANGE_ANGLE_RAD), and the next-lowest only when there is none.
-        let flange = |q: &Minimum| q.slope.atan() > FLANGE_ANGLE_RAD;
+        // (tread: δ < TREAD_ANGLE_RAD, else flange), and the next-lowest only when there is
+        // none. The partition is at TREAD_ANGLE_RAD, not at the flange threshold 0.5: on a worn
+        // 1:20 flange root the main point sat at δ = 0.4994 with the tread (δ 0.03) and the
+        // flange (δ 1.06) both within the tolerance; split at 0.5 the root counted as tread, the
+        // flange was taken and the load again acted only along steep normals (the other wheel
+        // lifted). A main point below 0.2 rad has a roll arm close to the tread's.
+        let tread = |q: &Minimum| q.slope.atan() < TREAD_ANGLE_RAD;
         let second = scan.mins[1..scan.n]
             .iter()
             .filter(candidate)
-            .find(|q| flange(q) != flange(&m))
+            .find(|q| tread(q) != tread(&m))
             .or_else(|| scan.mins[1..scan.n].iter().find(candidate));
         if let Some(q) = second {
             wc.n_points = 2;

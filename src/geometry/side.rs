@@ -30,6 +30,9 @@ pub(crate) const MAX_MINIMA: usize = 8;
 /// |z''| below this (1/m) counts as flat: transverse radius beyond 10 km → `f64::INFINITY`.
 pub(crate) const FLAT_CURVATURE_PER_M: f64 = 1e-4;
 
+/// A fresh refinement samples H at (scan step)/SUBDIVISIONS over its bracket first (`refine`).
+const SUBDIVISIONS: usize = 16;
+
 /// A local minimum of the gap function (refined).
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Minimum {
@@ -89,6 +92,9 @@ pub(crate) struct SideGeom {
     last: Scan,
     /// Reference mode: spline evaluation, every candidate refined from its bracket's midpoint.
     full_scan: bool,
+    /// Fallback mode of the search: fresh refinements first sample their bracket at s/8
+    /// (`refine`), so that of two minima in one half-bracket the lower is found.
+    fine: bool,
 }
 
 impl SideGeom {
@@ -125,6 +131,7 @@ impl SideGeom {
             scratch: vec![f64::INFINITY; n + 2],
             last: Scan::default(),
             full_scan: false,
+            fine: false,
         }
     }
 
@@ -147,6 +154,16 @@ impl SideGeom {
     #[cfg(test)]
     pub fn set_full_scan(&mut self, on: bool) {
         self.full_scan = on;
+    }
+
+    /// Whether the fallback mode is on.
+    pub fn fine(&self) -> bool {
+        self.fine
+    }
+
+    /// Switches the search's fallback mode (field `fine`) on or off.
+    pub fn set_fine(&mut self, on: bool) {
+        self.fine = on;
     }
 
     /// Forgets the tracked minima (called at the start of a cold solve, so that it does not
@@ -248,8 +265,107 @@ impl SideGeom {
             }
             b = 0.5 * (b + m.yp);
         }
-        // Two minima may share one scan bracket (nearly conformal contact): refine each half
-        // on its own and keep the lower. The three bracket points are evaluated once.
+        // Two minima may share one scan bracket, even one half of it (worn, nearly conformal
+        // contact: 0.14 mm apart on a worn 1:20 flange root). Newton from a fixed start then
+        // finds either, depending on θ, so the scan reported the higher one at some rolls and F
+        // of the search jumped by µm where the true minimum is continuous: the roll bracket
+        // collapsed with 2.2e-6 m left. In the search's fallback mode (`fine`, used only after
+        // such a collapse) a fresh refinement (no hint: the scan's) first samples H at s/8
+        // over the bracket and refines around its two lowest sampled minima, keeping the lower;
+        // of minima ≥ s/8 apart the lower is then always found.
+        if hint.is_none() && self.fine {
+            // Both of the two lowest sampled local minima are refined: at a near tie the lowest
+            // sample can sit by the (slightly) higher minimum.
+            let brackets = self.subsample(ys, n_s, c, a, b);
+            let mut best: Option<Minimum> = None;
+            for br in brackets.into_iter().flatten() {
+                let q = self.refine_halves(ys, n_s, c, br, None);
+                if best.is_none_or(|p| q.h < p.h) {
+                    best = Some(q);
+                }
+            }
+            if let Some(q) = best {
+                return q;
+            }
+        }
+        self.refine_halves(ys, n_s, c, (a, m.yp, b), hint)
+    }
+
+    /// Samples H at `SUBDIVISIONS + 1` equally spaced points of [a, b] and returns the brackets
+    /// (left neighbour, sample, right neighbour, clipped to [a, b]) of the two lowest discrete
+    /// local minima.
+    fn subsample(&self, ys: f64, n_s: f64, c: f64, a: f64, b: f64) -> [Option<(f64, f64, f64)>; 2] {
+        let step = (b - a) / SUBDIVISIONS as f64;
+        let at = |j: usize| {
+            if j == SUBDIVISIONS {
+                b
+            } else {
+                a + j as f64 * step
+            }
+        };
+        let mut h = [f64::INFINITY; SUBDIVISIONS + 1];
+        for (j, v) in h.iter_mut().enumerate() {
+            *v = self.h_at(ys, n_s, c, at(j));
+        }
+        let mut lowest: [Option<(f64, usize)>; 2] = [None, None];
+        for j in 0..=SUBDIVISIONS {
+            let left = if j == 0 { f64::INFINITY } else { h[j - 1] };
+            let right = if j == SUBDIVISIONS {
+                f64::INFINITY
+            } else {
+                h[j + 1]
+            };
+            if !(h[j].is_finite() && h[j] <= left && h[j] < right) {
+                continue;
+            }
+            if lowest[0].is_none_or(|(v, _)| h[j] < v) {
+                lowest[1] = lowest[0];
+                lowest[0] = Some((h[j], j));
+            } else if lowest[1].is_none_or(|(v, _)| h[j] < v) {
+                lowest[1] = Some((h[j], j));
+            }
+        }
+        lowest.map(|l| {
+            l.map(|(_, j)| {
+                (
+                    at(j.saturating_sub(1)),
+                    at(j),
+                    at((j + 1).min(SUBDIVISIONS)),
+                )
+            })
+        })
+    }
+
+    /// H at y_p (m); +∞ where the wheel point is not over the rail.
+    fn h_at(&self, ys: f64, n_s: f64, c: f64, yp: f64) -> f64 {
+        let zeta = self.wheel_z(yp) - self.r0;
+        let eta = self.off_w + yp;
+        let yr = ys + eta * c - zeta * n_s - self.off_r;
+        if !(yr >= self.rail_lo && yr <= self.rail_hi) {
+            return f64::INFINITY;
+        }
+        let zr = if self.full_scan {
+            self.rail.z_at(yr)
+        } else {
+            self.rail_poly.z(yr)
+        };
+        self.r0 + eta * n_s + zeta * c - zr
+    }
+
+    /// Refines [a, m] and [m, b] on their own and keeps the lower minimum.
+    fn refine_halves(
+        &self,
+        ys: f64,
+        n_s: f64,
+        c: f64,
+        (a, ym, b): (f64, f64, f64),
+        hint: Option<f64>,
+    ) -> Minimum {
+        let m = Minimum {
+            yp: ym,
+            ..Minimum::default()
+        };
+        // The three bracket points are evaluated once.
         let pm = self.point(ys, n_s, c, m.yp);
         let mut best: Option<Minimum> = None;
         for (lo, hi, lower) in [(a, m.yp, true), (m.yp, b, false)] {
