@@ -260,9 +260,14 @@ fn dyn_wheel(
             rail: profiles.1,
             y_rail_m: p.y_rail_m,
         };
-        let bp = contact_patch(N_REF, &curv, mat, Some(&gap))?;
+        // The gap bound is computed and counted but NOT applied to the dynamics yet: on new
+        // S1002/UIC60 it narrows the centre (|Y| ≤ 0.45 mm at 1:40) and flange-root patches,
+        // which moved the validated Y25 results (tests/y25_physics.rs linear stability at
+        // 120 m/s and the R500 angle of attack). See notes/conformal.md; the wear applies it.
+        let bp = contact_patch(N_REF, &curv, mat, None)?;
+        stats.gap_bounded_points +=
+            usize::from(contact_patch(N_REF, &curv, mat, Some(&gap))?.gap_bounded);
         stats.regularised_points += usize::from(bp.regularised);
-        stats.gap_bounded_points += usize::from(bp.gap_bounded);
         let patch_ref = bp.patch;
         out.points[out.n] = Some(DynPoint {
             geometry: *p,

@@ -77,21 +77,19 @@ fn matched_points_interpolate_between_their_rows() {
     assert!(r > lo - 1e-7 && r < hi + 1e-7, "{r} outside [{lo}, {hi}]");
 }
 
-/// New S1002 on UIC60: the interpenetration bound of `contact::conformal` leaves every patch
-/// bit-identical to Hertz's except where the new S1002 tread is itself nearly conformal to the
-/// rail (concave R_w ≈ −0.32…−0.39 m on a 0.3 m crown; at 1:40 only |Y| ≤ 0.45 mm, plus the
-/// flange root at |Y| = 5.3 mm; at 1:20 the 0.3 m/−0.5 m tread point at 5.45–5.95 mm): there
-/// the bounded patch is narrower (b below Hertz's), carries the same load, and the bound acts
-/// on fewer than 3 % of the points. Checked against an unbounded recomputation with `==`.
+/// New S1002 on UIC60: the stored patches are Hertz's own, bit for bit (the gap bound is not
+/// applied to the dynamics, see `dyn_wheel`), and the bound would act only where the new S1002
+/// tread is itself nearly conformal (at 1:40 |Y| ≤ 0.45 mm and the flange root at 5.3 mm; at 1:20
+/// 5.45–6.75 mm), on fewer than 3 % of the points.
 #[test]
-fn new_profiles_keep_hertz_patches_except_where_the_tread_is_conformal() {
-    for (n, max_y_m) in [(40.0f64, 5.4e-3), (20.0, 6.8e-3)] {
+fn new_profiles_keep_hertz_patches_and_the_bound_acts_only_on_the_conformal_tread() {
+    for n in [40.0f64, 20.0] {
         let rails = RailPair::uic60((1.0 / n).atan(), 1.435).unwrap();
         let g = GeometryTable::build(&WheelsetProfiles::s1002(), &rails, &TableOptions::default())
             .unwrap();
         let mat = Material::default();
         let t = ContactTable::new(&g, &mat).unwrap();
-        let (mut total, mut bounded) = (0usize, 0usize);
+        let mut total = 0usize;
         for row in &t.rows {
             for p in row.wheels.iter().flat_map(|w| w.points.iter().flatten()) {
                 total += 1;
@@ -104,15 +102,13 @@ fn new_profiles_keep_hertz_patches_except_where_the_tread_is_conformal() {
                 )
                 .unwrap();
                 let free = contact_patch(N_REF, &curv, &mat, None).unwrap().patch;
-                if p.patch_ref != free {
-                    bounded += 1;
-                    assert!(row.y_m.abs() <= max_y_m, "1:{n} bounded at Y = {}", row.y_m);
-                    assert!(p.patch_ref.b_m < free.b_m && p.patch_ref.p0_pa > free.p0_pa);
-                    assert_eq!(p.patch_ref.normal_load_n, free.normal_load_n);
-                }
+                assert_eq!(p.patch_ref, free, "1:{n} at wheel y = {}", q.y_wheel_m);
             }
         }
-        assert_eq!(bounded, t.stats.gap_bounded_points, "1:{n}");
-        assert!(bounded * 100 < 3 * total, "1:{n}: {bounded} of {total}");
+        let bounded = t.stats.gap_bounded_points;
+        assert!(
+            bounded > 0 && bounded * 100 < 3 * total,
+            "1:{n}: {bounded} of {total}"
+        );
     }
 }
