@@ -55,8 +55,7 @@ mod validation;
 pub use conicity::{ConicityMethod, equivalent_conicity};
 pub use equivalent::EquivalentParams;
 pub use search::{
-    ContactPoint, ContactSearch, ContactSolution, FLANGE_ANGLE_RAD, SearchOptions, TREAD_ANGLE_RAD,
-    WheelContact,
+    ContactPoint, ContactSearch, ContactSolution, FLANGE_ANGLE_RAD, SearchOptions, WheelContact,
 };
 pub use setup::{RailPair, WheelsetProfiles};
 pub use table::{ContactJump, GeometryTable, TableOptions, TwoPointInterval};

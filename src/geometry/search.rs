@@ -28,12 +28,8 @@ use super::{GeometryError, Side, invalid};
 pub const JUMP_ACCEPT_M: f64 = 1e-6;
 
 /// Contact angle (rad) above which a contact point is on the flange (the dynamics' flange
-/// threshold).
+/// threshold); the second point of a wheel is preferably on the other part (tread vs flange).
 pub const FLANGE_ANGLE_RAD: f64 = 0.5;
-
-/// Contact angle (rad) below which a contact point is on the tread: the second point of a wheel
-/// is preferably on the other part (tread vs flange and flange root), see `wheel_contact`.
-pub const TREAD_ANGLE_RAD: f64 = 0.2;
 
 /// Options of the contact search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -459,17 +455,12 @@ impl ContactSearch {
         // tread, so the whole wheel load acted along the flange normal — whose line passes
         // ~0.02 m from the wheelset centre — and the roll balance asked the other wheel for a
         // negative load. So the second point is the lowest candidate on the other part
-        // (tread: δ < TREAD_ANGLE_RAD, else flange), and the next-lowest only when there is
-        // none. The partition is at TREAD_ANGLE_RAD, not at the flange threshold 0.5: on a worn
-        // 1:20 flange root the main point sat at δ = 0.4994 with the tread (δ 0.03) and the
-        // flange (δ 1.06) both within the tolerance; split at 0.5 the root counted as tread, the
-        // flange was taken and the load again acted only along steep normals (the other wheel
-        // lifted). A main point below 0.2 rad has a roll arm close to the tread's.
-        let tread = |q: &Minimum| q.slope.atan() < TREAD_ANGLE_RAD;
+        // (flange: δ > FLANGE_ANGLE_RAD), and the next-lowest only when there is none.
+        let flange = |q: &Minimum| q.slope.atan() > FLANGE_ANGLE_RAD;
         let second = scan.mins[1..scan.n]
             .iter()
             .filter(candidate)
-            .find(|q| tread(q) != tread(&m))
+            .find(|q| flange(q) != flange(&m))
             .or_else(|| scan.mins[1..scan.n].iter().find(candidate));
         if let Some(q) = second {
             wc.n_points = 2;
