@@ -1,12 +1,16 @@
 //! Contact hot paths: Hertz ellipse (target < 1 µs), FASTSIM 20×20 (target < 10 µs), linear
-//! Kalker and Polach. `cargo bench --bench contact`.
+//! Kalker and Polach, and the gap-bounded patch the wear stage builds for every loaded point
+//! (new S1002 on UIC60 1:40: at Y = 0.4 mm the bound acts, at 3 mm it only checks).
+//! `cargo bench --bench contact`.
 
 use criterion::{Criterion, black_box, criterion_group, criterion_main};
 use std::time::Duration;
 use wheelwear::contact::{
-    Creepages, FastsimWorkspace, Material, PolachParams, PrincipalCurvatures, TangentialModel,
-    fastsim, hertz_patch,
+    ContactGap, Creepages, FastsimWorkspace, Material, PolachParams, PrincipalCurvatures,
+    TangentialModel, contact_patch, fastsim, hertz_patch,
 };
+use wheelwear::geometry::{ContactSearch, RailPair, SearchOptions, WheelsetProfiles};
+use wheelwear::profile::parse_inclination;
 
 fn benches(c: &mut Criterion) {
     let mat = Material::default();
@@ -46,6 +50,29 @@ fn benches(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    let w = WheelsetProfiles::s1002();
+    let r = RailPair::uic60(parse_inclination("1:40").unwrap(), 1.435).unwrap();
+    let rail = r.left.rotated(r.inclination_rad).unwrap();
+    let mut search = ContactSearch::new(&w, &r, &SearchOptions::default()).unwrap();
+    for (name, y_m) in [("patch_gap_bounded", 0.4e-3), ("patch_gap_checked", 3e-3)] {
+        let p = search.solve(y_m, 0.0, None).unwrap().left.points[0];
+        let curv = PrincipalCurvatures::from_geometry(
+            p.rolling_radius_m,
+            p.contact_angle_rad,
+            p.wheel_transverse_radius_m,
+            p.rail_transverse_radius_m,
+        )
+        .unwrap();
+        let gap = ContactGap {
+            wheel: &w.left,
+            y_wheel_m: p.y_wheel_m,
+            rail: &rail,
+            y_rail_m: p.y_rail_m,
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| contact_patch(black_box(8e4), &curv, &mat, Some(&gap)).unwrap())
+        });
+    }
     g.finish();
 }
 

@@ -15,17 +15,20 @@
 //! Here the Hertz ellipse is kept (FASTSIM and the wear mapping need one) and only bounded:
 //! with the exact gap `g(t) = h_w(t) − h_r(t)`, `h` the deviation of each profile (its own frame,
 //! z up) from its tangent at the contact point, measured along the common tangent t, the
-//! interpenetration half-width is `w(δ) = ½(t₊ + t₋)` with `g(t₊) = g(−t₋) = δ` (first crossings
-//! either side; the profile's end counts as an infinite gap). If Hertz gives `b ≤ w(δ)` — always
-//! for a quadratic gap, since the Hertz ellipse lies inside the interpenetration ellipse
-//! `A x² + B y² < δ` — the patch is returned unchanged (bit-identical). Otherwise the lateral
-//! curvature is raised to the smallest `B_eff ≥ B` with `b(B_eff) ≤ w(δ(B_eff))` (bisection in
-//! ln B: raising B narrows b and deepens δ, so the two meet), i.e. an equivalent Hertz ellipse
-//! whose width is its own interpenetration width. The normal load is conserved: the patch is
-//! Hertz's at the same N, so p0 = 3N/(2πab) rises as b falls. Limitations: the patch stays
-//! centred at the rigid contact point (the interpenetration interval may be off-centre by
-//! ½|t₊ − t₋|), and the table's load scaling (a, b ∝ N^{1/3}) is exact only for the unbounded
-//! patch.
+//! interpenetration half-width of a patch centred there is `w(δ) = min(t₊, t₋)` with
+//! `g(t₊) = g(−t₋) = δ` (first crossings either side; the profile's end counts as an infinite
+//! gap), i.e. the first crossing of the envelope `G(t) = max_{|s| ≤ t} g(s)`. If Hertz gives
+//! `b ≤ w(δ)` — always for a quadratic gap, since the Hertz ellipse lies inside the
+//! interpenetration ellipse `A x² + B y² < δ` — the patch is returned unchanged (bit-identical).
+//! Otherwise the lateral curvature is raised to the smallest `B_eff ≥ B` with
+//! `b(B_eff) ≤ w(δ(B_eff))` (bisection in ln B: raising B narrows b and deepens δ, so the two
+//! meet), i.e. an equivalent Hertz ellipse whose width is its own interpenetration width. The
+//! normal load is conserved: the patch is Hertz's at the same N, so p0 = 3N/(2πab) rises as b
+//! falls. The envelope is sampled once per patch (step b_Hertz/40, 0.02–0.25 mm) and reused by
+//! every trial of the bisection. Limitations: the patch stays centred at the rigid contact point
+//! (the interpenetration interval may be off-centre by ½|t₊ − t₋|; centring it would widen the
+//! patch to ½(t₊ + t₋)), and the table's load scaling (a, b ∝ N^{1/3}) is exact only for the
+//! unbounded patch.
 
 use super::error::ContactError;
 use super::hertz::{HertzPatch, MAX_CURVATURE_RATIO, PrincipalCurvatures, hertz_patch};
@@ -46,68 +49,151 @@ pub struct ContactGap<'a> {
     pub y_rail_m: f64,
 }
 
-/// Normal deviation (m, +z side positive) of `p` from its tangent at `y0`, at tangent offset t
-/// (m); `None` beyond the profile's ends or where it turns back over itself.
-fn deviation(p: &Profile, y0: f64, t: f64) -> Option<f64> {
-    let e0 = p.eval(y0);
-    let c = 1.0 / (1.0 + e0.slope * e0.slope).sqrt();
-    let (lo, hi) = p.y_range();
-    let mut d = t * c;
-    for _ in 0..6 {
-        let y = y0 + d;
-        if !(lo..=hi).contains(&y) {
+/// One profile's normal deviation (m, +z side positive) from its tangent at the contact point,
+/// at tangent offset t: solve `c·(d + s₀·(z(y₀+d) − z₀)) = t` for the lateral offset d by Newton,
+/// warm-started from the previous offset (the march moves outward in small steps, so 1–2
+/// iterations suffice).
+#[derive(Clone, Copy)]
+struct Tangent<'a> {
+    p: &'a Profile,
+    y0: f64,
+    z0: f64,
+    s0: f64,
+    c: f64,
+    lo: f64,
+    hi: f64,
+    d: f64,
+    t: f64,
+}
+
+impl<'a> Tangent<'a> {
+    fn new(p: &'a Profile, y0: f64) -> Self {
+        let e0 = p.eval(y0);
+        let (lo, hi) = p.y_range();
+        Self {
+            p,
+            y0,
+            z0: e0.z,
+            s0: e0.slope,
+            c: 1.0 / (1.0 + e0.slope * e0.slope).sqrt(),
+            lo,
+            hi,
+            d: 0.0,
+            t: 0.0,
+        }
+    }
+
+    /// `None` beyond the profile's ends or where it turns back over itself.
+    fn deviation(&mut self, t: f64) -> Option<f64> {
+        let mut d = if self.t != 0.0 {
+            self.d * (t / self.t)
+        } else {
+            t * self.c
+        };
+        for _ in 0..8 {
+            let y = self.y0 + d;
+            if !(self.lo..=self.hi).contains(&y) {
+                return None;
+            }
+            let e = self.p.eval(y);
+            let f = self.c * (d + self.s0 * (e.z - self.z0)) - t;
+            let df = self.c * (1.0 + self.s0 * e.slope);
+            if df < 0.05 {
+                return None;
+            }
+            let step = f / df;
+            if step.abs() < 1e-12 {
+                // Converged: the deviation at d, from this evaluation (the step left out moves
+                // it by |slope·step| < 1e-12 m, far below any approach δ).
+                (self.d, self.t) = (d, t);
+                return Some(self.c * (e.z - self.z0 - self.s0 * d));
+            }
+            d -= step;
+        }
+        let y = self.y0 + d;
+        if !(self.lo..=self.hi).contains(&y) {
             return None;
         }
-        let e = p.eval(y);
-        let f = c * (d + e0.slope * (e.z - e0.z)) - t;
-        let df = c * (1.0 + e0.slope * e.slope);
-        if df < 0.05 {
-            return None;
-        }
-        d -= f / df;
+        (self.d, self.t) = (d, t);
+        Some(self.c * (self.p.eval(y).z - self.z0 - self.s0 * d))
     }
-    let y = y0 + d;
-    if !(lo..=hi).contains(&y) {
-        return None;
-    }
-    Some(c * (p.eval(y).z - e0.z - e0.slope * d))
 }
 
 impl ContactGap<'_> {
     /// Undeformed gap (m) at tangent offset t (m); +∞ beyond either profile's end.
     pub fn gap_m(&self, t_m: f64) -> f64 {
-        match (
-            deviation(self.wheel, self.y_wheel_m, t_m),
-            deviation(self.rail, self.y_rail_m, t_m),
-        ) {
+        let w = Tangent::new(self.wheel, self.y_wheel_m).deviation(t_m);
+        let r = Tangent::new(self.rail, self.y_rail_m).deviation(t_m);
+        match (w, r) {
             (Some(w), Some(r)) => w - r,
             _ => f64::INFINITY,
         }
     }
+}
 
-    /// Half-width (m) of the interval around t = 0 where the gap stays below `approach_m`,
-    /// capped at `limit_m` per side; marched in steps of `limit/40` (0.02–0.25 mm) with linear
-    /// interpolation at the crossing.
-    pub fn interpenetration_half_width_m(&self, approach_m: f64, limit_m: f64) -> f64 {
-        let h = (limit_m / 40.0).clamp(2e-5, 2.5e-4);
-        let mut ext = [limit_m; 2];
-        for (k, dir) in [1.0, -1.0].into_iter().enumerate() {
-            let (mut t, mut g) = (0.0, 0.0);
-            while t < limit_m {
-                let tn = (t + h).min(limit_m);
-                let gn = self.gap_m(dir * tn);
-                if gn >= approach_m {
-                    ext[k] = if gn.is_finite() {
-                        t + (approach_m - g) / (gn - g) * (tn - t)
-                    } else {
-                        t
-                    };
-                    break;
-                }
-                (t, g) = (tn, gn);
-            }
+/// Samples of the gap envelope a patch can be tested against (at most this many steps a side).
+const MAX_STEPS: usize = 1024;
+
+/// The gap envelope `G(t_k) = max_{|t| ≤ t_k} g(t)` on the grid t_k = k·h, marched outward on
+/// demand and kept, so every trial patch of the bisection reuses the samples of the ones before
+/// (no allocation: a fixed array on the stack). A patch of half-width b at approach δ fits
+/// inside the interpenetration zone iff the first crossing G = δ (linear interpolation; the
+/// last finite sample where a profile ends) lies at or beyond b.
+struct GapEnvelope<'a> {
+    sides: [[Tangent<'a>; 2]; 2],
+    h: f64,
+    n: usize,
+    env: [f64; MAX_STEPS + 1],
+}
+
+impl<'a> GapEnvelope<'a> {
+    /// Step limit/40 clamped to 0.02–0.25 mm, `limit` the widest patch that will be tested.
+    fn new(gap: &ContactGap<'a>, limit_m: f64) -> Self {
+        let w = Tangent::new(gap.wheel, gap.y_wheel_m);
+        let r = Tangent::new(gap.rail, gap.y_rail_m);
+        Self {
+            sides: [[w, r], [w, r]],
+            h: (limit_m / 40.0).clamp(2e-5, 2.5e-4),
+            n: 0,
+            env: [0.0; MAX_STEPS + 1],
         }
-        0.5 * (ext[0] + ext[1])
+    }
+
+    fn extend(&mut self) {
+        let t = (self.n + 1) as f64 * self.h;
+        let mut g = self.env[self.n];
+        for (k, dir) in [1.0, -1.0].into_iter().enumerate() {
+            let [w, r] = &mut self.sides[k];
+            let gk = match (w.deviation(dir * t), r.deviation(dir * t)) {
+                (Some(w), Some(r)) => w - r,
+                _ => f64::INFINITY,
+            };
+            g = g.max(gk);
+        }
+        self.n += 1;
+        self.env[self.n] = g;
+    }
+
+    /// Whether a patch of half-width `b_m` at approach `approach_m` fits (struct doc).
+    fn fits(&mut self, approach_m: f64, b_m: f64) -> bool {
+        while (self.n as f64) * self.h < b_m && self.env[self.n] < approach_m {
+            if self.n == MAX_STEPS {
+                return false;
+            }
+            self.extend();
+        }
+        let k = self.env[..=self.n].partition_point(|&g| g < approach_m);
+        if k > self.n {
+            return true;
+        }
+        let (g0, g1) = (self.env[k - 1], self.env[k]);
+        let t0 = (k - 1) as f64 * self.h;
+        let crossing = if g1.is_finite() {
+            t0 + (approach_m - g0) / (g1 - g0) * self.h
+        } else {
+            t0
+        };
+        crossing >= b_m
     }
 }
 
@@ -146,18 +232,20 @@ pub fn contact_patch(
     let Some(gap) = gap else {
         return Ok(out(patch, false));
     };
-    if patch.is_unloaded()
-        || gap.interpenetration_half_width_m(patch.approach_m, patch.b_m) >= patch.b_m
-    {
+    if patch.is_unloaded() {
         return Ok(out(patch, false));
     }
-    let at = |b_per_m: f64| -> Result<(HertzPatch, bool), ContactError> {
+    let mut env = GapEnvelope::new(gap, patch.b_m);
+    if env.fits(patch.approach_m, patch.b_m) {
+        return Ok(out(patch, false));
+    }
+    let mut at = |b_per_m: f64| -> Result<(HertzPatch, bool), ContactError> {
         let c = PrincipalCurvatures {
             a_per_m: curv.a_per_m,
             b_per_m,
         };
         let p = hertz_patch(normal_load_n, &c, mat)?;
-        let fits = gap.interpenetration_half_width_m(p.approach_m, p.b_m) >= p.b_m;
+        let fits = env.fits(p.approach_m, p.b_m);
         Ok((p, fits))
     };
     // Bracket: lo does not fit, hi fits (raising B narrows b and deepens δ).
@@ -173,7 +261,8 @@ pub fn contact_patch(
         lo = hi;
     };
     for _ in 0..80 {
-        if hi / lo - 1.0 < 1e-10 {
+        // b ∝ B^(-1/2…-1/3): 1e-7 in B is ≪ the march's interpolation error in b.
+        if hi / lo - 1.0 < 1e-7 {
             break;
         }
         let mid = (lo * hi).sqrt();
