@@ -62,8 +62,9 @@ struct Tangent<'a> {
     c: f64,
     lo: f64,
     hi: f64,
-    d: f64,
-    t: f64,
+    /// The last two solved (t, d), newest last, for the start of the next solve.
+    prev: [(f64, f64); 2],
+    solved: u8,
 }
 
 impl<'a> Tangent<'a> {
@@ -78,17 +79,20 @@ impl<'a> Tangent<'a> {
             c: 1.0 / (1.0 + e0.slope * e0.slope).sqrt(),
             lo,
             hi,
-            d: 0.0,
-            t: 0.0,
+            prev: [(0.0, 0.0); 2],
+            solved: 0,
         }
     }
 
     /// `None` beyond the profile's ends or where it turns back over itself.
     fn deviation(&mut self, t: f64) -> Option<f64> {
-        let mut d = if self.t != 0.0 {
-            self.d * (t / self.t)
-        } else {
-            t * self.c
+        // Start: the parabola through (0, 0) and the last two solutions (error O(h³) along the
+        // march), the line through the last one, or the tangent's own offset.
+        let [(t1, d1), (t2, d2)] = self.prev;
+        let mut d = match self.solved {
+            0 => t * self.c,
+            1 => d2 * (t / t2),
+            _ => d1 * t * (t - t2) / (t1 * (t1 - t2)) + d2 * t * (t - t1) / (t2 * (t2 - t1)),
         };
         for _ in 0..8 {
             let y = self.y0 + d;
@@ -102,10 +106,10 @@ impl<'a> Tangent<'a> {
                 return None;
             }
             let step = f / df;
-            if step.abs() < 1e-12 {
+            if step.abs() < 1e-10 {
                 // Converged: the deviation at d, from this evaluation (the step left out moves
-                // it by |slope·step| < 1e-12 m, far below any approach δ).
-                (self.d, self.t) = (d, t);
+                // it by |Δslope·step| < 1e-10 m, ≪ any approach δ of 1e-6 m and more).
+                self.push(t, d);
                 return Some(self.c * (e.z - self.z0 - self.s0 * d));
             }
             d -= step;
@@ -114,8 +118,16 @@ impl<'a> Tangent<'a> {
         if !(self.lo..=self.hi).contains(&y) {
             return None;
         }
-        (self.d, self.t) = (d, t);
+        self.push(t, d);
         Some(self.c * (self.p.eval(y).z - self.z0 - self.s0 * d))
+    }
+
+    fn push(&mut self, t: f64, d: f64) {
+        if self.solved > 0 && t == self.prev[1].0 {
+            return;
+        }
+        self.prev = [self.prev[1], (t, d)];
+        self.solved = (self.solved + 1).min(2);
     }
 }
 

@@ -104,20 +104,27 @@ impl CubicSpline {
                 second: 0.0,
             };
         }
-        self.eval_in(self.interval(y), y)
+        let i = match self.uniform_dy {
+            // In range, so (y − y₀)/dy ≥ 0 and truncation is the floor (no libm call).
+            Some(dy) => (((y - self.y[0]) / dy) as usize).min(n - 2),
+            None => self.interval(y),
+        };
+        self.eval_in(i, y)
     }
 
     #[inline]
     fn eval_in(&self, i: usize, y: f64) -> SplinePoint {
         let h = self.y[i + 1] - self.y[i];
+        // a by division, so the spline returns z_i exactly at knot i (a = 1, b = 0).
         let a = (self.y[i + 1] - y) / h;
         let b = 1.0 - a;
         let (mi, mj) = (self.m[i], self.m[i + 1]);
+        let h6 = h * (1.0 / 6.0);
         let z = a * self.z[i]
             + b * self.z[i + 1]
-            + ((a * a * a - a) * mi + (b * b * b - b) * mj) * h * h / 6.0;
-        let slope = (self.z[i + 1] - self.z[i]) / h - (3.0 * a * a - 1.0) * h * mi / 6.0
-            + (3.0 * b * b - 1.0) * h * mj / 6.0;
+            + ((a * a * a - a) * mi + (b * b * b - b) * mj) * h * h6;
+        let slope = (self.z[i + 1] - self.z[i]) / h - (3.0 * a * a - 1.0) * h6 * mi
+            + (3.0 * b * b - 1.0) * h6 * mj;
         let second = a * mi + b * mj;
         SplinePoint { z, slope, second }
     }
