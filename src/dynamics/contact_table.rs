@@ -19,11 +19,8 @@
 //! the Newton iteration of the implicit ones. Hermite basis: p(w) = h00 p_a + h10 h m_a + h01 p_b
 //! + h11 h m_b with h00 = 2w³ − 3w² + 1, h10 = w³ − 2w² + w, h01 = −2w³ + 3w², h11 = w³ − w².
 
-use crate::contact::{
-    ContactError, ContactGap, HertzPatch, Material, PrincipalCurvatures, contact_patch,
-};
+use crate::contact::{ContactError, HertzPatch, Material, PrincipalCurvatures, contact_patch};
 use crate::geometry::{ContactPoint, ContactSolution, GeometryTable, WheelContact};
-use crate::profile::Profile;
 
 /// Reference load for the stored patches (N).
 const N_REF: f64 = 50e3;
@@ -89,9 +86,6 @@ pub struct DynSample {
 pub struct TableStats {
     /// Points regularised (A or B ≤ 0 → floored at 5 % of the larger curvature).
     pub regularised_points: usize,
-    /// Points whose lateral semi-axis was bounded by the interpenetration width of the real gap
-    /// (near-conformal worn profiles, [`crate::contact::conformal`]).
-    pub gap_bounded_points: usize,
 }
 
 /// Interpolated channels of a point: y_wheel, y_rail, y_track, rolling radius, contact angle,
@@ -239,7 +233,6 @@ pub struct ContactTable {
 
 fn dyn_wheel(
     w: &WheelContact,
-    profiles: (&Profile, &Profile),
     mat: &Material,
     stats: &mut TableStats,
 ) -> Result<DynWheel, ContactError> {
@@ -254,19 +247,13 @@ fn dyn_wheel(
             p.wheel_transverse_radius_m,
             p.rail_transverse_radius_m,
         )?;
-        let gap = ContactGap {
-            wheel: profiles.0,
-            y_wheel_m: p.y_wheel_m,
-            rail: profiles.1,
-            y_rail_m: p.y_rail_m,
-        };
-        // The gap bound is computed and counted but NOT applied to the dynamics yet: on new
-        // S1002/UIC60 it narrows the centre (|Y| ≤ 0.45 mm at 1:40) and flange-root patches,
-        // which moved the validated Y25 results (tests/y25_physics.rs linear stability at
-        // 120 m/s and the R500 angle of attack). See notes/conformal.md; the wear applies it.
+        // The gap bound is NOT applied to the dynamics yet: on new S1002/UIC60 it narrows the
+        // centre (|Y| ≤ 0.45 mm at 1:40) and flange-root patches, which moved the validated Y25
+        // results (tests/y25_physics.rs linear stability at 120 m/s and the R500 angle of
+        // attack). See notes/conformal.md; the wear applies it. (It used to be evaluated here
+        // only to be counted: 36 ms per table, 80 % of a method-IV run; the count now lives in
+        // the table test.)
         let bp = contact_patch(N_REF, &curv, mat, None)?;
-        stats.gap_bounded_points +=
-            usize::from(contact_patch(N_REF, &curv, mat, Some(&gap))?.gap_bounded);
         stats.regularised_points += usize::from(bp.regularised);
         let patch_ref = bp.patch;
         out.points[out.n] = Some(DynPoint {
@@ -282,16 +269,6 @@ impl ContactTable {
     /// Builds from a geometry table.
     pub fn new(table: &GeometryTable, mat: &Material) -> Result<Self, ContactError> {
         let mut stats = TableStats::default();
-        let (wheels, rails) = (table.wheels(), table.rails());
-        let incl = rails.inclination_rad;
-        // The geometry's rail frame (rotation cannot fail for a profile the geometry accepted).
-        let bad = |_| ContactError::InvalidParameter {
-            what: "rail inclination (rad) for the conformal patch bound",
-            requirement: "a valid profile rotation",
-            value: incl,
-        };
-        let rail_l = rails.left.rotated(incl).map_err(bad)?;
-        let rail_r = rails.right.rotated(incl).map_err(bad)?;
         let rows = table
             .rows()
             .iter()
@@ -301,8 +278,8 @@ impl ContactTable {
                     z_m: r.z_m,
                     roll_rad: r.roll_rad,
                     wheels: [
-                        dyn_wheel(&r.left, (&wheels.left, &rail_l), mat, &mut stats)?,
-                        dyn_wheel(&r.right, (&wheels.right, &rail_r), mat, &mut stats)?,
+                        dyn_wheel(&r.left, mat, &mut stats)?,
+                        dyn_wheel(&r.right, mat, &mut stats)?,
                     ],
                     dz_dy: 0.0,
                     droll_dy: 0.0,

@@ -1,4 +1,5 @@
 use super::*;
+use crate::contact::ContactGap;
 use crate::geometry::{RailPair, TableOptions, WheelsetProfiles};
 
 fn table() -> ContactTable {
@@ -89,23 +90,38 @@ fn new_profiles_keep_hertz_patches_and_the_bound_acts_only_on_the_conformal_trea
             .unwrap();
         let mat = Material::default();
         let t = ContactTable::new(&g, &mat).unwrap();
-        let mut total = 0usize;
+        let wheels = [&g.wheels().left, &g.wheels().right];
+        let incl = g.rails().inclination_rad;
+        let rail = [
+            g.rails().left.rotated(incl).unwrap(),
+            g.rails().right.rotated(incl).unwrap(),
+        ];
+        let (mut total, mut bounded) = (0usize, 0usize);
         for row in &t.rows {
-            for p in row.wheels.iter().flat_map(|w| w.points.iter().flatten()) {
-                total += 1;
-                let q = &p.geometry;
-                let curv = PrincipalCurvatures::from_geometry(
-                    q.rolling_radius_m,
-                    q.contact_angle_rad,
-                    q.wheel_transverse_radius_m,
-                    q.rail_transverse_radius_m,
-                )
-                .unwrap();
-                let free = contact_patch(N_REF, &curv, &mat, None).unwrap().patch;
-                assert_eq!(p.patch_ref, free, "1:{n} at wheel y = {}", q.y_wheel_m);
+            for (side, w) in row.wheels.iter().enumerate() {
+                for p in w.points.iter().flatten() {
+                    total += 1;
+                    let q = &p.geometry;
+                    let curv = PrincipalCurvatures::from_geometry(
+                        q.rolling_radius_m,
+                        q.contact_angle_rad,
+                        q.wheel_transverse_radius_m,
+                        q.rail_transverse_radius_m,
+                    )
+                    .unwrap();
+                    let free = contact_patch(N_REF, &curv, &mat, None).unwrap().patch;
+                    assert_eq!(p.patch_ref, free, "1:{n} at wheel y = {}", q.y_wheel_m);
+                    let gap = ContactGap {
+                        wheel: wheels[side],
+                        y_wheel_m: q.y_wheel_m,
+                        rail: &rail[side],
+                        y_rail_m: q.y_rail_m,
+                    };
+                    let b = contact_patch(N_REF, &curv, &mat, Some(&gap)).unwrap();
+                    bounded += usize::from(b.gap_bounded);
+                }
             }
         }
-        let bounded = t.stats.gap_bounded_points;
         assert!(
             bounded > 0 && bounded * 100 < 3 * total,
             "1:{n}: {bounded} of {total}"
