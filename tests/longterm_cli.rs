@@ -13,7 +13,9 @@ fn wheelwear(args: &[&str]) -> Output {
         .expect("binary runs")
 }
 
-const CASE: [&str; 10] = [
+const CASE: [&str; 12] = [
+    "--vehicle",
+    "vehicles/wheelset.toml",
     "--track",
     "tracks/straight-1km.toml",
     "--irregularities",
@@ -198,7 +200,7 @@ fn config_file_settings_apply_and_flags_override_them() {
     let cfg = dir.path().join("run.toml");
     std::fs::write(
         &cfg,
-        "track = \"tracks/straight-1km.toml\"\nirregularities = \"none\"\nlap_m = 100\n\
+        "vehicle = \"vehicles/wheelset.toml\"\ntrack = \"tracks/straight-1km.toml\"\nirregularities = \"none\"\nlap_m = 100\n\
          distance_km = 0.2\nmethod = \"constant\"\nmultiplier = 1\ninclination = \"1:20\"\n",
     )
     .unwrap();
@@ -239,6 +241,8 @@ fn derailment_names_iteration_distance_and_wheel() {
     .unwrap();
     let o = wheelwear(&[
         "wear",
+        "--vehicle",
+        "vehicles/wheelset.toml",
         "--track",
         track.to_str().unwrap(),
         "--irregularities",

@@ -16,6 +16,7 @@ title = "Reduced study for the tests"
 description = "Constant parameters against the closed loop at two speeds, two multipliers."
 
 [base]
+vehicle = "vehicles/wheelset.toml"
 track = "tracks/straight-1km.toml"
 irregularities = "none"
 lap_m = 100

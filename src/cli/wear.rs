@@ -19,11 +19,12 @@ use wheelwear::profile::parse_inclination;
 use wheelwear::track::Track;
 use wheelwear::wear::{Smoothing, WearLaw};
 
-/// Vehicle of the default case: the Y25 wagon does not run yet (wheel lift at t = 5 ms on the
-/// lead's current y25.toml), so the suspended wheelset.
-const DEFAULT_VEHICLE: &str = "vehicles/wheelset.toml";
-/// Distance of the default case (km): ~20 s of wall time on the reference line (6 updates).
-const DEFAULT_CASE_KM: f64 = 5000.0;
+/// Default vehicle: the Y25 wagon (the original study's vehicle; every one of its eight wheels
+/// wears its own profile).
+const DEFAULT_VEHICLE: &str = "vehicles/y25.toml";
+/// Distance of the default case (km): about a minute of wall time on the reference line
+/// (~20 adaptive updates of the wagon).
+const DEFAULT_CASE_KM: f64 = 1000.0;
 /// Default adaptive step of the closed loop (mm).
 const DEFAULT_STEP_MM: f64 = 0.05;
 /// Default multiplier of methods I–IV (laps per update).
@@ -33,7 +34,7 @@ const DEFAULT_MULTIPLIER: f64 = 100.0;
 #[derive(Debug, Clone, Default, PartialEq, Args, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Settings {
-    /// Vehicle file (TOML) [default: vehicles/wheelset.toml].
+    /// Vehicle file (TOML) [default: vehicles/y25.toml, the laden Y25 wagon].
     #[arg(long)]
     pub vehicle: Option<PathBuf>,
     /// Track file (TOML) [default: tracks/reference-line.toml].
