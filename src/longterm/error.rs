@@ -17,14 +17,19 @@ pub enum LongtermError {
     )]
     UnknownMethod(String),
     /// The dynamics failed (derailment, contact failure, integrator).
-    #[error("iteration {iteration} at {distance_km:.3} km: dynamics stopped: {error}")]
+    #[error(
+        "iteration {iteration} at {distance_km:.3} km: dynamics stopped: {error}{}",
+        retried(retries)
+    )]
     Dynamics {
         /// Iteration (1-based) during which it happened.
         iteration: u64,
         /// Distance done before that iteration (km).
         distance_km: f64,
-        /// Underlying error (names the wheel).
+        /// Underlying error of the default run (names the wheel).
         error: DynamicsError,
+        /// The fallbacks tried and how each failed ("" if none was tried).
+        retries: String,
     },
     /// A contact or wear evaluation on one wheel failed.
     #[error("iteration {iteration} at {distance_km:.3} km, wheel {wheel}: {what}")]
@@ -51,6 +56,14 @@ pub enum LongtermError {
     /// Reading or writing a checkpoint or result.
     #[error("{0}")]
     Io(String),
+}
+
+fn retried(retries: &str) -> String {
+    if retries.is_empty() {
+        String::new()
+    } else {
+        format!(" (fallbacks failed too: {retries})")
+    }
 }
 
 /// Label of a wheel: wheelset index (0-based) and side (0 left, 1 right) → `1L`, `2R`, …

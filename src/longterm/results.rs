@@ -167,6 +167,19 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
         },
         "per_wheel": per_wheel,
     });
+    // Laps the default dynamics could not run (closed loop; see `run::FALLBACKS`).
+    let fallbacks: Vec<Value> = st
+        .evolution
+        .iter()
+        .filter_map(|r| {
+            r.dynamics_fallback
+                .as_ref()
+                .map(|n| json!({"iteration": r.iteration, "note": n}))
+        })
+        .collect();
+    if let (Some(m), false) = (summary.as_object_mut(), fallbacks.is_empty()) {
+        m.insert("dynamics_fallbacks".into(), Value::Array(fallbacks));
+    }
     if let (Some(m), Value::Object(e)) = (summary.as_object_mut(), extra) {
         m.extend(e);
     }

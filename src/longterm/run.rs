@@ -26,11 +26,52 @@ use super::state::{EvolutionRow, ProfileData, RunState, STATE_VERSION, WheelRow}
 use crate::contact::Creepages;
 use crate::dynamics::kinematics::WheelsetMotion;
 use crate::dynamics::scenario::Scenario;
-use crate::dynamics::{RunOptions, TimeHistory, WheelsetSample, simulate};
+use crate::dynamics::simulate::Integrator;
+use crate::dynamics::{DynamicsError, RunOptions, TimeHistory, WheelsetSample, simulate};
 use crate::geometry::{ContactSearch, Side, WheelsetProfiles};
 use crate::profile::Profile;
 use crate::wear::{UpdateOptions, WearAccumulator, update_profile};
 use std::time::Instant;
+
+/// A fallback of the closed loop's dynamics: how a lap that stopped is run again.
+#[derive(Debug, Clone, Copy)]
+struct Fallback {
+    /// Name in notes and errors.
+    name: &'static str,
+    integrator: Integrator,
+    /// Absolute tolerance of positions (m), `None`: the default.
+    atol_position_m: Option<f64>,
+}
+
+impl Fallback {
+    fn options(&self, base: &RunOptions) -> RunOptions {
+        RunOptions {
+            integrator: self.integrator,
+            atol_position_m: self.atol_position_m.unwrap_or(base.atol_position_m),
+            ..base.clone()
+        }
+    }
+}
+
+/// Fallbacks of a lap that stopped, in order. On worn, nearly conformal 1:20 wheels the
+/// tread → flange hand-over is a contact "wall" a few tens of µm wide (the flange's Hertz load
+/// rises from 0 to 250 kN within ~30 µm of Y: 1e10 N/m), narrower than the default position
+/// tolerance of 10 µm. BDF then steps across it with samples inside the wall whose flange load
+/// (250–330 kN) violates the lateral balance by ~150 kN and lifts the other wheel for metres
+/// (/work/notes/robust2.md); with positions to 0.1 µm, or the explicit Tsit45 whose stability
+/// limit resolves the wall anyway, the same lap runs with brief unloadings only.
+const FALLBACKS: [Fallback; 2] = [
+    Fallback {
+        name: "BDF, position tolerance 1e-7 m",
+        integrator: Integrator::Bdf,
+        atol_position_m: Some(1e-7),
+    },
+    Fallback {
+        name: "Tsit45",
+        integrator: Integrator::Tsit45,
+        atol_position_m: None,
+    },
+];
 
 /// A long-distance wear run over a scenario.
 pub struct WearRun {
@@ -178,7 +219,15 @@ impl WearRun {
         self.state.wall_s += wall_s;
     }
 
-    fn dynamics(&self, progress: &mut dyn FnMut(f64)) -> Result<TimeHistory, LongtermError> {
+    /// The dynamics over one lap. A lap that stops (wheel lift, flange climb, integrator
+    /// failure, …) is run again with the fallbacks of [`FALLBACKS`]; the first one that runs the
+    /// lap is used and named in the returned note. Every attempt is deterministic, so a resumed
+    /// run takes the same path bit for bit. If all fail, the error of the default run is
+    /// returned with those of the fallbacks appended.
+    fn dynamics(
+        &self,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<(TimeHistory, Option<String>), LongtermError> {
         let it = self.state.iteration + 1;
         let km = self.state.distance_m() * 1e-3;
         let o = &self.state.options;
@@ -190,23 +239,45 @@ impl WearRun {
                 distance_km: km,
                 error,
             })?;
-        let ro = RunOptions {
+        let base = RunOptions {
             distance_m: self.state.lap_m,
             sample_interval_s: o.sample_interval_s,
             initial_lateral_m: o.initial_lateral_m,
             ..RunOptions::default()
         };
-        let r = simulate(&sys, &ro, progress).map_err(|f| LongtermError::Dynamics {
+        let mut first: Option<DynamicsError> = None;
+        let mut failed: Vec<String> = Vec::new();
+        for fb in std::iter::once(None).chain(FALLBACKS.iter().map(Some)) {
+            let ro = fb.map_or_else(|| base.clone(), |f| f.options(&base));
+            match simulate(&sys, &ro, progress) {
+                Ok(r) if r.history.samples.is_empty() => {
+                    return Err(LongtermError::Invalid(
+                        "the dynamics recorded no sample".into(),
+                    ));
+                }
+                Ok(r) => {
+                    let note = fb.map(|f| {
+                        format!(
+                            "lap run with {} after: {}",
+                            f.name,
+                            first.as_ref().map_or(String::new(), |e| e.to_string())
+                        )
+                    });
+                    return Ok((r.history, note));
+                }
+                Err(f) => match fb {
+                    None => first = Some(f.error),
+                    Some(fb) => failed.push(format!("{}: {}", fb.name, f.error)),
+                },
+            }
+        }
+        let error = first.expect("the default run was attempted");
+        Err(LongtermError::Dynamics {
             iteration: it,
             distance_km: km,
-            error: f.error,
-        })?;
-        if r.history.samples.is_empty() {
-            return Err(LongtermError::Invalid(
-                "the dynamics recorded no sample".into(),
-            ));
-        }
-        Ok(r.history)
+            error,
+            retries: failed.join("; "),
+        })
     }
 
     /// Methods I–IV and real-time: the dynamics on the initial profiles, once per session.
@@ -219,7 +290,7 @@ impl WearRun {
             let w = Self::wheelsets(&self.sc, &self.initial)?;
             Self::set_fresh(&mut self.sc, w, it, dist)?;
         }
-        let h = self.dynamics(progress);
+        let h = self.dynamics(progress).map(|(h, _)| h);
         if it > 0 {
             let cur: Vec<[Profile; 2]> = self
                 .sc
@@ -409,9 +480,11 @@ impl WearRun {
         }
         let start = Instant::now();
         let method = self.state.options.method;
+        let mut retry = None;
         let accs = match method {
             Method::ClosedLoop => {
-                let h = self.dynamics(progress)?;
+                let (h, note) = self.dynamics(progress)?;
+                retry = note;
                 self.accumulate_history(&h)?
             }
             Method::RealTime => {
@@ -441,7 +514,10 @@ impl WearRun {
             new.push([l, r]);
             steps.push(st);
         }
-        self.finish_update(new, m, &steps, start)
+        self.finish_update(new, m, &steps, start)?;
+        let row = self.state.evolution.last_mut().expect("just pushed");
+        row.dynamics_fallback = retry;
+        Ok(row)
     }
 
     fn finish_update(
@@ -507,6 +583,7 @@ impl WearRun {
             multiplier: m,
             wheels,
             conicity_3mm: conicity,
+            dynamics_fallback: None,
         })
     }
 

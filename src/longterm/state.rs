@@ -83,6 +83,10 @@ pub struct EvolutionRow {
     pub wheels: Vec<[WheelRow; 2]>,
     /// Equivalent conicity at 3 mm amplitude per wheelset (None beyond the table).
     pub conicity_3mm: Vec<Option<f64>>,
+    /// Closed loop: set when the default dynamics stopped and a fallback ran the lap (which
+    /// one, and why); absent from checkpoints of laps run the default way.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dynamics_fallback: Option<String>,
 }
 
 /// Everything needed to continue a run.

@@ -1,0 +1,136 @@
+//! Regression for the closed loop on worn 1:20 wheels stopping with "wheel lift (Q = 0)
+//! sustained over 2.2 m" on the inner wheel of the R588 curve of the reference line (40 m/s,
+//! 286 mm cant deficiency). Profiles: the checkpoints before the failing iterations,
+//! `tests/data/cl_lift_798km_noirr_*` (no irregularities, iteration 25, 798 km) and
+//! `cl_lift_213km_erri_*` (ERRI irregularities, iteration 11, 213 km).
+//!
+//! On these wheels the tread → flange hand-over of the outer (right) wheel at Y ≈ −6.39 mm is a
+//! contact "wall": beyond it the rigid geometry rides on the 72° flange alone and rises 25–37 mm
+//! per mm of Y, and within ~30 µm of Y the flange's Hertz share goes from 0 to 250 kN. The
+//! default BDF position tolerance (10 µm) does not resolve that: the run sat inside the wall
+//! with 250–330 kN on the flange — ~150 kN of unbalanced lateral force, yet Y still for 0.1 s —
+//! and the roll balance left the inner wheel nothing. The quasi-static inner wheel load is
+//! 58 kN, so the lift is not physical; the closed loop now runs such a lap again with the
+//! position tolerance at 0.1 µm (then Tsit45), see `longterm::run`.
+
+use std::path::Path;
+use wheelwear::dynamics::scenario::Scenario;
+use wheelwear::dynamics::{RunOptions, simulate};
+use wheelwear::geometry::TableOptions;
+use wheelwear::longterm::{LongtermOptions, Method, Step, WearRun};
+use wheelwear::track::{Irregularity, IrregularityOptions, Track};
+use wheelwear::vehicle::{GRAVITY_M_S2, load_vehicle};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The reference line at 1:20 with the suspended wheelset on the worn profiles `stem`.
+fn scenario(stem: &str, irregularities: bool) -> Scenario {
+    let data = |side: &str| {
+        root()
+            .join(format!("tests/data/{stem}_{side}.csv"))
+            .to_string_lossy()
+            .into_owned()
+    };
+    let sets = vec![
+        format!("wheelset.wheel_profile_left={}", data("left")),
+        format!("wheelset.wheel_profile_right={}", data("right")),
+    ];
+    let model = load_vehicle(&root().join("vehicles/wheelset.toml"), &sets).unwrap();
+    let text = std::fs::read_to_string(root().join("tracks/reference-line.toml"))
+        .unwrap()
+        .replace("rail_inclination = \"1:40\"", "rail_inclination = \"1:20\"");
+    let track = Track::from_toml_str(&text, &root().join("tracks")).unwrap();
+    let irr = irregularities.then(|| {
+        Irregularity::from_csv(
+            track.irregularity_path().unwrap(),
+            &IrregularityOptions::default(),
+        )
+        .unwrap()
+    });
+    Scenario::new(model, track, irr, TableOptions::default()).unwrap()
+}
+
+/// One closed-loop iteration on the profiles of each failed run completes (before the fallback
+/// both stopped with the 2.2 m wheel lift on wheel 1L, at s = 1055 m and 1119 m of this lap).
+#[test]
+fn closed_loop_runs_the_lap_that_lifted_the_inner_wheel_on_worn_1_20_profiles() {
+    for (stem, irr) in [("cl_lift_798km_noirr", false), ("cl_lift_213km_erri", true)] {
+        let sc = scenario(stem, irr);
+        let lap_m = sc.track.length_m();
+        let o = LongtermOptions {
+            method: Method::ClosedLoop,
+            step: Step::Multiplier { laps: 1.0 },
+            distance_m: lap_m,
+            ..LongtermOptions::default()
+        };
+        let mut run = WearRun::new(sc, o).unwrap();
+        let row = run
+            .step(&mut |_| {})
+            .unwrap_or_else(|e| panic!("{stem}: {e}"));
+        assert_eq!(row.iteration, 1, "{stem}");
+    }
+}
+
+/// With positions resolved to 0.1 µm, the inner wheel keeps on average its quasi-static load
+/// through the R588 curve, where the outer wheel leans on the worn flange: the load transfer
+/// of the 286 mm cant deficiency, ΔQ = Σ m a h / (2b), computed here from the vehicle data.
+#[test]
+fn inner_wheel_keeps_its_quasi_static_load_against_the_worn_flange() {
+    let sc = scenario("cl_lift_798km_noirr", false);
+    let sys = sc.system(40.0, 0.0).unwrap();
+    let opts = RunOptions {
+        distance_m: 1110.0,
+        atol_position_m: 1e-7,
+        ..RunOptions::default()
+    };
+    let r = simulate(&sys, &opts, &mut |_| {}).unwrap_or_else(|f| panic!("{}", f.error));
+    // Quasi-static balance in the circular curve (s 1048…1110 m: R588, 130 mm cant).
+    let v = 40.0f64;
+    let tp = sc.track.at(1080.0);
+    let (sphi, cphi) = tp.cant_rad.sin_cos();
+    let k = tp.curvature_1_per_m;
+    let a = v * v * k * cphi - GRAVITY_M_S2 * sphi;
+    let m = &sc.model;
+    let wheel_radius_m = m.wheelsets[0].nominal_radius_m;
+    let mut moment = m.bodies[0].mass_kg * a * wheel_radius_m;
+    for c in &m.carried {
+        moment += c.mass_kg * a * c.height_m;
+    }
+    let weight_n = m.total_mass_kg() * (GRAVITY_M_S2 * cphi + v * v * k * sphi);
+    let q_inner_n = 0.5 * weight_n - moment / 1.5;
+    let (mut sum, mut n, mut min_q, mut max_y) = (0.0, 0, f64::INFINITY, 0.0f64);
+    for s in r.history.samples.iter().filter(|s| s.s_m > 1050.0) {
+        let q = s.wheelsets[0].wheels[0].q_n;
+        sum += q;
+        n += 1;
+        min_q = min_q.min(q);
+        max_y = max_y.max(-s.wheelsets[0].y_m);
+    }
+    let mean = sum / n as f64;
+    // The stretch is the one of the failure: the outer wheel at its tread → flange hand-over
+    // (the wall at Y = −6.39 mm; measured Y −6.361…−6.375 mm).
+    assert!(
+        max_y > 6.3e-3,
+        "the wheelset no longer reaches the hand-over: max |Y| {:.3} mm",
+        max_y * 1e3
+    );
+    // No lift at all (measured least load 64.1 kN = 1.11 of quasi-static; 0 before the fix).
+    assert!(
+        min_q > 0.5 * q_inner_n,
+        "least inner wheel load {:.1} kN, quasi-static {:.1} kN",
+        min_q * 1e-3,
+        q_inner_n * 1e-3
+    );
+    // Measured mean 64.1 kN vs the 57.7 kN balance (+11 %): the balance leaves out the primary
+    // suspension's lateral pull at axle height (2 × 0.6 MN/m × 6.4 mm = 7.7 kN, −2.4 kN of
+    // transfer), the gyroscopic moment (0.4 kN) and the contacts' exact positions; 15 % holds
+    // those while a lifting wheel (mean ≤ 30 kN in the failing run) is far outside.
+    assert!(
+        (mean - q_inner_n).abs() < 0.15 * q_inner_n,
+        "mean inner wheel load {:.1} kN, quasi-static {:.1} kN",
+        mean * 1e-3,
+        q_inner_n * 1e-3
+    );
+}
