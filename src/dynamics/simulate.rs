@@ -4,7 +4,7 @@
 //! exceeded over a set distance), or a collapse of the step size. Any of them stops the run with
 //! an error naming t, s and the wheel, and keeps the history recorded so far.
 
-use super::fd_jacobian::FdJacobian;
+use super::fd_jacobian::{FdJacobian, Structure};
 use super::history::{Sample, TimeHistory, sample_from};
 use super::kinematics::Wheel;
 use super::system::{Counters, RhsFailure, System};
@@ -83,6 +83,8 @@ pub struct RunOptions {
     /// Distance over which Nadal's limit must be exceeded to count as flange climb, and over
     /// which a wheel may stay lifted (Q = 0) before the run stops (m).
     pub derailment_distance_m: f64,
+    /// Record the time of every accepted step in `RunResult::step_times_s` (diagnostics).
+    pub record_steps: bool,
 }
 
 impl Default for RunOptions {
@@ -98,6 +100,7 @@ impl Default for RunOptions {
             atol_spin_rad_s: DEFAULT_ATOL[2],
             atol_friction: DEFAULT_ATOL_FRICTION,
             derailment_distance_m: 2.0,
+            record_steps: false,
         }
     }
 }
@@ -191,8 +194,27 @@ pub struct RunResult {
     pub sample_evaluations: u64,
     /// Right-hand side counters.
     pub counters: Counters,
+    /// What the integrator did (error-test and Newton failures, Newton-matrix set-ups).
+    pub solver: SolverCounters,
+    /// Per accepted step, when `RunOptions::record_steps` is set: time at its end (s) and the
+    /// cumulative Newton failures and error-test failures up to it.
+    pub step_log: Vec<(f64, u32, u32)>,
     /// Wall time per stage.
     pub timing: Timing,
+}
+
+/// The integrator's own counters (diffsol's statistics; zero for the explicit method where a
+/// counter does not apply).
+#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
+pub struct SolverCounters {
+    /// Steps rejected by the local error test.
+    pub error_test_failures: u64,
+    /// Newton iterations over all steps.
+    pub newton_iterations: u64,
+    /// Newton convergence failures.
+    pub newton_failures: u64,
+    /// Newton-matrix factorisations (LU of M − cJ), with or without a new Jacobian.
+    pub linear_solver_setups: u64,
 }
 
 /// A failed run: the error and everything recorded before it.
@@ -297,6 +319,8 @@ pub fn simulate(
         jacobian_evaluations: 0,
         sample_evaluations: 0,
         counters: Counters::default(),
+        solver: SolverCounters::default(),
+        step_log: Vec::new(),
         timing: Timing::default(),
     };
     if !(opts.distance_m > 0.0 && opts.sample_interval_s > 0.0) {
@@ -310,7 +334,8 @@ pub fn simulate(
             start,
         ));
     }
-    let fd = FdJacobian::new(atol.iter().map(|a| 1e3 * a).collect());
+    let structure = Some(Structure::of(sys.model, &sys.layout));
+    let fd = FdJacobian::new(atol.iter().map(|a| 1e3 * a).collect(), structure);
     let build = OdeBuilder::<NalgebraMat<f64>>::new()
         .rtol(opts.rtol)
         .atol(atol)
@@ -464,6 +489,14 @@ where
             }
         };
         result.steps += 1;
+        if opts.record_steps {
+            let st = solver.get_statistics();
+            result.step_log.push((
+                t_now,
+                st.number_of_nonlinear_solver_fails as u32,
+                st.number_of_error_test_failures as u32,
+            ));
+        }
         let _ = sys.take_failure(); // trial states of rejected steps do not count
         loop {
             let ts = next_k as f64 * opts.sample_interval_s;
@@ -489,6 +522,13 @@ where
         }
     }
     progress(1.0);
+    let st = solver.get_statistics();
+    result.solver = SolverCounters {
+        error_test_failures: st.number_of_error_test_failures as u64,
+        newton_iterations: st.number_of_nonlinear_solver_iterations as u64,
+        newton_failures: st.number_of_nonlinear_solver_fails as u64,
+        linear_solver_setups: st.number_of_linear_solver_setups as u64,
+    };
     result.simulated_s = t_end;
     result.counters = sys.counters();
     result.timing.total_s = start.elapsed().as_secs_f64();

@@ -1,0 +1,94 @@
+//! The grouped finite-difference Jacobian (`dynamics::fd_jacobian`) equals the
+//! column-by-column one on the Y25 wagon and on the suspended wheelset: the vehicle-topology
+//! sparsity it groups by misses no dependency.
+
+use std::path::Path;
+use wheelwear::dynamics::fd_jacobian::{FdJacobian, Structure};
+use wheelwear::dynamics::scenario::Scenario;
+use wheelwear::geometry::TableOptions;
+use wheelwear::track::{Irregularity, IrregularityOptions, Track};
+use wheelwear::vehicle::load_vehicle;
+
+fn scenario(vehicle: &str) -> Scenario {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let model = load_vehicle(&root.join("vehicles").join(vehicle), &[]).unwrap();
+    let track = Track::from_file(&root.join("tracks/reference-line.toml")).unwrap();
+    let irr = Irregularity::from_csv(
+        track.irregularity_path().unwrap(),
+        &IrregularityOptions::default(),
+    )
+    .unwrap();
+    Scenario::new(model, track, Some(irr), TableOptions::default()).unwrap()
+}
+
+/// Both Jacobians at a state off the centre with non-zero velocities and friction states
+/// (every friction element part-way to its bound), in the R588 curve (s = 950 m).
+fn jacobians(vehicle: &str) -> (Vec<f64>, Vec<f64>, usize, usize) {
+    let sc = scenario(vehicle);
+    let sys = sc.system(40.0, 950.0).unwrap();
+    let mut x = sys.initial_state(0.003);
+    let n = x.len();
+    for (i, xi) in x.iter_mut().enumerate() {
+        // A deterministic spread of small values over every state.
+        let r = ((i * 7919) % 101) as f64 / 101.0 - 0.5;
+        if i >= sys.layout.nq {
+            *xi += 0.02 * r;
+        } else {
+            *xi += 2e-4 * r;
+        }
+    }
+    let typical: Vec<f64> = (0..n)
+        .map(|i| if i < sys.layout.nq { 1e-2 } else { 1.0 })
+        .collect();
+    let st = Structure::of(sys.model, &sys.layout);
+    let groups = st.groups.len();
+    let plain = FdJacobian::new(typical.clone(), None);
+    let grouped = FdJacobian::new(typical, Some(st));
+    let (mut a, mut b) = (vec![0.0; n * n], vec![0.0; n * n]);
+    let mut e = vec![0.0; n];
+    for j in 0..n {
+        e[j] = 1.0;
+        plain
+            .borrow_mut()
+            .product(&sys, &x, 0.0, &e, &mut a[j * n..(j + 1) * n]);
+        grouped
+            .borrow_mut()
+            .product(&sys, &x, 0.0, &e, &mut b[j * n..(j + 1) * n]);
+        e[j] = 0.0;
+    }
+    assert!(sys.take_failure().is_none());
+    (a, b, n, groups)
+}
+
+/// Y25: every entry agrees to 1e-9 of its column's largest entry. Rows a column does not reach
+/// compute bitwise the same with or without the other columns of its group perturbed, so the
+/// only difference is rounding in sums that mix them (none is expected); a missed dependency
+/// would show as an entry of the column's own size. The grouping must also be a real saving:
+/// fewer than 2/3 of the 76 columns.
+#[test]
+fn grouped_jacobian_equals_column_by_column_on_the_y25() {
+    let (a, b, n, groups) = jacobians("y25.toml");
+    assert!(groups < 2 * n / 3, "{groups} groups for {n} states");
+    for j in 0..n {
+        let col = &a[j * n..(j + 1) * n];
+        let scale = col.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-12);
+        for i in 0..n {
+            let d = (a[j * n + i] - b[j * n + i]).abs();
+            assert!(
+                d <= 1e-9 * scale,
+                "J[{i},{j}]: {} vs {}",
+                a[j * n + i],
+                b[j * n + i]
+            );
+        }
+    }
+}
+
+/// The suspended wheelset is one body: no two columns are disjoint, every group is a single
+/// column, and the Jacobian is bitwise the column-by-column one (its results are unchanged).
+#[test]
+fn suspended_wheelset_jacobian_is_bitwise_unchanged() {
+    let (a, b, n, groups) = jacobians("wheelset.toml");
+    assert_eq!(groups, n);
+    assert_eq!(a, b);
+}
