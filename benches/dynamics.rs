@@ -1,7 +1,8 @@
 //! Benchmarks of the equations of motion: one right-hand side evaluation of the suspended
 //! wheelset and of the Y25 wagon in a curve, a suspended-wheelset run over 200 m, and the
 //! issue's speed case: the suspended wheelset over the whole reference line at 40 m/s with the
-//! track's irregularities (default integrator; 33.85 s simulated, so 500× real time is 67.7 ms).
+//! track's irregularities (default integrator; 33.85 s simulated, so 500× real time is 67.7 ms),
+//! and issue 8's: the Y25 wagon over the same lap at 40 m/s (50× real time is 677 ms).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::Path;
@@ -61,9 +62,32 @@ fn bench(c: &mut Criterion) {
         &IrregularityOptions::default(),
     )
     .expect("irregularities");
-    let sc = Scenario::new(model, track, Some(irr), TableOptions::default()).expect("scenario");
+    let sc =
+        Scenario::new(model, track, Some(irr.clone()), TableOptions::default()).expect("scenario");
     let lap = sc.track.length_m();
     g.bench_function("wheelset reference line at 40 m/s", |b| {
+        b.iter(|| {
+            let sys = sc.system(40.0, 0.0).expect("system");
+            simulate(
+                &sys,
+                &RunOptions {
+                    distance_m: lap,
+                    ..RunOptions::default()
+                },
+                &mut |_| {},
+            )
+            .expect("run")
+        })
+    });
+    g.finish();
+    // The wagon's lap takes seconds: the fewest samples criterion allows.
+    let mut g = c.benchmark_group("dynamics-y25");
+    g.measurement_time(Duration::from_secs(10)).sample_size(10);
+    let model =
+        wheelwear::vehicle::load_vehicle(&root.join("vehicles/y25.toml"), &[]).expect("vehicle");
+    let track = Track::from_file(&root.join("tracks/reference-line.toml")).expect("track");
+    let sc = Scenario::new(model, track, Some(irr), TableOptions::default()).expect("scenario");
+    g.bench_function("y25 reference line at 40 m/s", |b| {
         b.iter(|| {
             let sys = sc.system(40.0, 0.0).expect("system");
             simulate(

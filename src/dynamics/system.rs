@@ -19,7 +19,7 @@ use super::suspension::{MAX_FRICTION_STATES, element_load, friction_states};
 use super::wheel_rail::{
     ContactFailure, ContactModel, ContactScratch, WheelResult, WheelsetLoads, solve_wheelset,
 };
-use crate::track::{Irregularity, IrregularitySample, Track};
+use crate::track::{Irregularity, IrregularitySample, Track, TrackPoint};
 use crate::vehicle::{Attach, GRAVITY_M_S2, Model, NDOF};
 use std::cell::{Cell, RefCell};
 
@@ -138,10 +138,25 @@ pub struct WheelsetState {
     pub axlebox_friction_bound_n: [[f64; 3]; 2],
 }
 
+/// Half the base of the central differences that give the irregularity rates (m).
+const IRREGULARITY_HALF_BASE_M: f64 = 0.5;
+
 /// Most bodies and elements a system takes (stack arrays in the right-hand side).
 pub const MAX_BODIES: usize = 16;
 /// Most suspension elements.
 pub const MAX_ELEMENTS: usize = 32;
+
+/// Track points and irregularity samples at one time.
+struct TrackAt {
+    /// Time (s) they are for (NaN: none yet).
+    t: f64,
+    /// Track point under each body.
+    body: Vec<TrackPoint>,
+    /// Track point of each element not at a body's x.
+    element: Vec<Option<TrackPoint>>,
+    /// Irregularities under each wheelset at s, s + 0.5 m, s − 0.5 m.
+    irregularity: Vec<[IrregularitySample; 3]>,
+}
 
 /// A vehicle on a track at a constant speed: the ODE and its scratch.
 pub struct System<'a> {
@@ -168,6 +183,12 @@ pub struct System<'a> {
     /// Per wheelset: element indices of its (left, right) axlebox.
     axleboxes: Vec<[Option<usize>; 2]>,
     scratch: RefCell<Vec<ContactScratch>>,
+    /// Track and irregularity lookups of the last time evaluated (the Newton iterations and the
+    /// Jacobian's perturbed evaluations of one step share t).
+    at_t: RefCell<TrackAt>,
+    /// Per wheelset: contact geometry at its y_rel, irregularity accelerations (z̈, θ̈) and
+    /// ẏ_rel, filled in stage 2 of each evaluation.
+    geo: RefCell<Vec<(DynSample, f64, f64, f64)>>,
     jv_scratch: RefCell<(Vec<f64>, Vec<f64>, Vec<f64>)>,
     counters: Cell<Counters>,
     failure: RefCell<Option<RhsFailure>>,
@@ -230,6 +251,13 @@ impl<'a> System<'a> {
             element_track_body,
             axleboxes,
             scratch: RefCell::new(scratch),
+            at_t: RefCell::new(TrackAt {
+                t: f64::NAN,
+                body: Vec::with_capacity(model.bodies.len()),
+                element: Vec::with_capacity(model.elements.len()),
+                irregularity: Vec::with_capacity(n),
+            }),
+            geo: RefCell::new(Vec::with_capacity(n)),
             jv_scratch: RefCell::new((vec![0.0; nstate], vec![0.0; nstate], vec![0.0; nstate])),
             counters: Cell::new(Counters::default()),
             failure: RefCell::new(None),
@@ -288,6 +316,38 @@ impl<'a> System<'a> {
         )
     }
 
+    /// Refreshes the track and irregularity lookups for time t (no-op if they are for t).
+    fn refresh_track(&self, t: f64) {
+        let mut at = self.at_t.borrow_mut();
+        if at.t == t {
+            return;
+        }
+        let m = self.model;
+        let s = self.s_at(t);
+        at.t = t;
+        at.body.clear();
+        at.body
+            .extend(m.bodies.iter().map(|b| self.track.at(s + b.x_m)));
+        at.element.clear();
+        at.element.extend(
+            m.elements
+                .iter()
+                .zip(&self.element_track_body)
+                .map(|(e, tb)| tb.is_none().then(|| self.track.at(s + e.point_m[0]))),
+        );
+        at.irregularity.clear();
+        // Irregularity rates by central differences over ±0.5 m (see `evaluate`).
+        let ds = IRREGULARITY_HALF_BASE_M;
+        at.irregularity.extend(m.wheelsets.iter().map(|ws| {
+            let sb = s + m.bodies[ws.body].x_m;
+            [
+                self.irregularity_at(sb),
+                self.irregularity_at(sb + ds),
+                self.irregularity_at(sb - ds),
+            ]
+        }));
+    }
+
     /// f(t, x) into dx.
     pub fn rhs(&self, x: &[f64], t: f64, dx: &mut [f64]) {
         self.evaluate(x, t, dx, None);
@@ -328,16 +388,16 @@ impl<'a> System<'a> {
         let l = &self.layout;
         let v = self.speed_mps;
         let g = GRAVITY_M_S2;
-        let s = self.s_at(t);
         let nb = m.bodies.len();
         // Stage 1–2: track and body kinematics. Fixed-size stack arrays.
         const MAXB: usize = MAX_BODIES;
+        self.refresh_track(t);
+        let at = self.at_t.borrow();
+        let tp = &at.body[..];
         let mut pose = [[0.0; NDOF]; MAXB];
         let mut vel = [[0.0; NDOF]; MAXB];
-        let mut tp = [self.track.at(s); MAXB];
         let mut gf = [[0.0; NDOF]; MAXB];
-        for (b, body) in m.bodies.iter().enumerate().take(MAXB) {
-            tp[b] = self.track.at(s + body.x_m);
+        for b in 0..nb.min(MAXB) {
             for d in 0..NDOF {
                 if let Some(i) = l.pos[b][d] {
                     pose[b][d] = x[i];
@@ -345,16 +405,15 @@ impl<'a> System<'a> {
                 }
             }
         }
-        let mut geo: [Option<(DynSample, f64, f64, f64)>; MAXB] = [None; MAXB];
+        let mut geo = self.geo.borrow_mut();
+        geo.clear();
         for (w, ws) in m.wheelsets.iter().enumerate() {
             let b = ws.body;
-            let sb = s + m.bodies[b].x_m;
-            let irr = self.irregularity_at(sb);
+            let [irr, irr_p, irr_m] = at.irregularity[w];
             // Irregularity rates by central differences over ±0.5 m: the rigid wheelset follows
             // the rails, and wavelengths below ~1 m are filtered by the contact and pad
             // stiffness that a rigid model lacks.
-            let ds = 0.5;
-            let (irr_p, irr_m) = (self.irregularity_at(sb + ds), self.irregularity_at(sb - ds));
+            let ds = IRREGULARITY_HALF_BASE_M;
             let y_rel = pose[b][0] - irr.lateral_m;
             let ydot_rel = vel[b][0] - v * (irr_p.lateral_m - irr_m.lateral_m) / (2.0 * ds);
             let table = &self.tables[w];
@@ -375,7 +434,7 @@ impl<'a> System<'a> {
             let zdd =
                 v * v * (irr_p.vertical_m - 2.0 * irr.vertical_m + irr_m.vertical_m) / (ds * ds);
             let rdd = v * v * (cl(&irr_p) - 2.0 * cl(&irr) + cl(&irr_m)) / (ds * ds);
-            geo[b] = Some((sol, zdd, rdd, ydot_rel));
+            geo.push((sol, zdd, rdd, ydot_rel));
         }
         // Stage 3: suspension forces and the rates of the friction states.
         let mut friction = [[[0.0; MAX_FRICTION_STATES]; 3]; MAX_ELEMENTS];
@@ -386,11 +445,12 @@ impl<'a> System<'a> {
             };
             let idx = l.friction[ie];
             let q = idx.map(|i| i.map_or(0.0, |i| x[i]));
-            let tpp = match self.element_track_body[ie] {
-                Some(b) => tp[b],
-                None => self.track.at(s + e.point_m[0]),
+            let tpp = match (self.element_track_body[ie], &at.element[ie]) {
+                (Some(b), _) => &tp[b],
+                (None, Some(p)) => p,
+                (None, None) => unreachable!("refresh_track looks up every element off a body"),
             };
-            let out = element_load(e, m, ta, &pose, &vel, &tp, &tpp, v, q);
+            let out = element_load(e, m, ta, &pose, &vel, tp, tpp, v, q);
             for (j, i) in idx.iter().enumerate() {
                 if let Some(i) = i {
                     dx[*i] = out.state_rate[j];
@@ -423,9 +483,7 @@ impl<'a> System<'a> {
         let mut scratch = self.scratch.borrow_mut();
         for (w, ws) in m.wheelsets.iter().enumerate() {
             let b = ws.body;
-            let Some((sol, zdd, rdd, ydot_rel)) = geo[b] else {
-                continue;
-            };
+            let (ref sol, zdd, rdd, ydot_rel) = geo[w];
             let body = &m.bodies[b];
             let spin = v / ws.nominal_radius_m + x[l.spin[w]];
             let motion = WheelsetMotion {
@@ -449,7 +507,7 @@ impl<'a> System<'a> {
                     - ws.spin_inertia_kg_m2 * spin * omega_z,
             };
             match solve_wheelset(
-                &sol,
+                sol,
                 sol.y_m,
                 &motion,
                 &loads,
@@ -482,7 +540,7 @@ impl<'a> System<'a> {
                             y_rel_m: sol.y_m,
                             spin_rad_s: spin,
                             motion,
-                            geometry: sol,
+                            geometry: *sol,
                             wheels,
                         });
                     }
