@@ -15,10 +15,15 @@
 //! **Removal**: at node (y, z) with slope angle δ = atan(z'), a layer d along the inward normal
 //! moves the point to `(y − d·sin δ, z + d·cos δ)` on a wheel (material above the line: the
 //! surface rises, rolling radius r0 − z falls by d·cos δ) and to `(y + d·sin δ, z − d·cos δ)`
-//! on a rail (material below). If the displaced nodes stop being strictly increasing in y the
-//! profile would fold over itself: [`WearError::ProfileLoop`]. The displaced polyline is
-//! re-gridded by linear interpolation at multiples of `grid_dy_m` and rebuilt through
-//! [`Profile::with_points`], which re-validates it (monotonic, no self-intersection).
+//! on a rail (material below). The displaced polyline is re-gridded by linear interpolation at
+//! multiples of `grid_dy_m` and rebuilt through [`Profile::with_points`], which re-validates it.
+//! Where the displaced nodes stop being increasing in y (a layer thick compared with how fast
+//! the depth changes along a steep flange face: the offset curve forms a swallowtail), the new
+//! surface is the trimmed offset — at each y the displaced segment farthest into the material
+//! (the boundary of the union of the removed layers, as in morphological erosion); the removed
+//! area is then smaller than Σ d·ds, which `worn_area_m2` still reports (the layer applied). This
+//! happens with large multipliers (method IV, m ≥ 200 over 10⁵ km), the error the original
+//! study's multiplier comparison measures.
 
 use super::error::{WearError, check};
 use super::patch::{RailWearAccumulator, WearAccumulator};
@@ -207,37 +212,75 @@ fn remove(
         let p = profile.eval(grid_y[k]);
         let inv = 1.0 / (1.0 + p.slope * p.slope).sqrt(); // cos δ
         let (sin, cos) = (p.slope * inv, inv);
-        let pt = (grid_y[k] - side * d[k] * sin, p.z + side * d[k] * cos);
-        if let Some(&(y_prev, _)) = moved.last()
-            && pt.0 <= y_prev
-        {
-            return Err(WearError::ProfileLoop {
-                y_mm: grid_y[k] * 1e3,
-                depth_mm: d[k] * 1e3,
-            });
-        }
-        moved.push(pt);
+        moved.push((grid_y[k] - side * d[k] * sin, p.z + side * d[k] * cos));
     }
     let (y0, y1) = (moved[0].0, moved[n - 1].0);
+    if y1 <= y0 {
+        return Err(WearError::ProfileLoop {
+            y_mm: grid_y[n - 1] * 1e3,
+            depth_mm: d[n - 1] * 1e3,
+        });
+    }
     let k0 = (y0 / dy - 1e-9).ceil() as i64;
     let k1 = (y1 / dy + 1e-9).floor() as i64;
-    let mut pts = Vec::with_capacity((k1 - k0 + 1).max(0) as usize);
-    let mut i = 0;
-    for k in k0..=k1 {
-        let y = (k as f64 * dy).clamp(y0, y1);
-        while i + 2 < n && moved[i + 1].0 < y {
-            i += 1;
+    let pts = if moved.windows(2).all(|w| w[1].0 > w[0].0) {
+        let mut pts = Vec::with_capacity((k1 - k0 + 1).max(0) as usize);
+        let mut i = 0;
+        for k in k0..=k1 {
+            let y = (k as f64 * dy).clamp(y0, y1);
+            while i + 2 < n && moved[i + 1].0 < y {
+                i += 1;
+            }
+            let ((ya, za), (yb, zb)) = (moved[i], moved[i + 1]);
+            let t = ((y - ya) / (yb - ya)).clamp(0.0, 1.0);
+            pts.push((y, za + t * (zb - za)));
         }
-        let ((ya, za), (yb, zb)) = (moved[i], moved[i + 1]);
-        let t = ((y - ya) / (yb - ya)).clamp(0.0, 1.0);
-        pts.push((y, za + t * (zb - za)));
-    }
+        pts
+    } else {
+        envelope(&moved, k0, k1, dy, side)
+    };
     let new = profile.with_points(&pts)?;
     Ok(Removed {
         profile: new,
         max_depth_m: d.iter().fold(0.0, |m: f64, &v| m.max(v)),
         worn_area_m2: d.iter().zip(ds_m).map(|(a, b)| a * b).sum(),
     })
+}
+
+/// The worn surface where the displaced polyline folds over itself (module doc): at every grid
+/// y in [y0, y1] the displaced segment farthest into the material (largest z for a wheel,
+/// `side` = +1; smallest for a rail, −1) — the trimmed offset curve, i.e. the boundary of the
+/// union of the removed layers. O(n): each segment updates only the grid points it spans.
+fn envelope(moved: &[(f64, f64)], k0: i64, k1: i64, dy: f64, side: f64) -> Vec<(f64, f64)> {
+    let (y0, y1) = (moved[0].0, moved[moved.len() - 1].0);
+    let ys: Vec<f64> = (k0..=k1).map(|k| (k as f64 * dy).clamp(y0, y1)).collect();
+    let mut z = vec![f64::NEG_INFINITY; ys.len()];
+    for w in moved.windows(2) {
+        let ((ya, za), (yb, zb)) = if w[0].0 <= w[1].0 {
+            (w[0], w[1])
+        } else {
+            (w[1], w[0])
+        };
+        let lo = ((ya / dy - 1e-9).ceil() as i64 - k0).max(0);
+        let hi = ((yb / dy + 1e-9).floor() as i64 - k0).min(ys.len() as i64 - 1);
+        for j in (lo..=hi).map(|j| j as usize) {
+            if ys[j] < ya || ys[j] > yb {
+                continue;
+            }
+            let t = if yb > ya {
+                (ys[j] - ya) / (yb - ya)
+            } else {
+                0.0
+            };
+            let zj = side * (za + t * (zb - za));
+            z[j] = z[j].max(zj);
+        }
+    }
+    ys.into_iter()
+        .zip(z)
+        .filter(|(_, z)| z.is_finite())
+        .map(|(y, z)| (y, side * z))
+        .collect()
 }
 
 /// Removes the accumulated wheel wear (× multiplier, smoothed) from `profile` (module doc);

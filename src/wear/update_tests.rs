@@ -151,20 +151,44 @@ fn smoothing_conserves_worn_area() {
     }
 }
 
-/// A deep spike at one node of the steep flange face would fold the profile: an error naming
-/// the place, not a looping profile.
+/// A deep spike at one node of the steep flange face folds the displaced polyline (the node
+/// moves 2 mm·sin δ sideways past its neighbours): the update trims the swallowtail. The worn
+/// profile is valid, never below the new one (wear only removes: z_worn ≥ z_new to rounding),
+/// and no point of it lies farther from the new profile than the 2 mm layer (distance to the
+/// old polyline on its 0.1 mm nodes; 1e-5 m covers the chord error of that polyline). Away from
+/// the spike (|Δy| > 3 mm) the profile is untouched to rounding. A NaN multiplier is an error.
 #[test]
-fn folding_removal_is_an_error() {
+fn folding_removal_is_trimmed_to_the_eroded_surface() {
     let p = Profile::s1002();
     let mut acc = WearAccumulator::new(&p, 1e-4).unwrap();
     let mut d = vec![0.0; acc.depth_m().len()];
     let k = acc.grid_y_m().iter().position(|&y| y >= -0.045).unwrap();
-    d[k] = 2e-3;
+    let (y_spike, layer) = (acc.grid_y_m()[k], 2e-3);
+    d[k] = layer;
     acc.add_depth_m(&d, R0_M).unwrap();
-    assert!(matches!(
-        update_profile(&p, &acc, &none()),
-        Err(WearError::ProfileLoop { .. })
-    ));
+    let (worn, _) = update_profile(&p, &acc, &none()).unwrap();
+    let nodes: Vec<(f64, f64)> = p.y().iter().copied().zip(p.z().iter().copied()).collect();
+    let mut moved = 0.0f64;
+    for (&y, &z) in worn.y().iter().zip(worn.z()) {
+        let z_new = p.z_at(y);
+        assert!(z >= z_new - 1e-12, "below the new profile at y = {y}");
+        let dist = nodes
+            .iter()
+            .map(|&(yn, zn)| ((yn - y).powi(2) + (zn - z).powi(2)).sqrt())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            dist <= layer + 1e-5,
+            "{dist} m from the new profile at y = {y}"
+        );
+        if (y - y_spike).abs() > 3e-3 {
+            assert!(
+                (z - z_new).abs() < 1e-12,
+                "changed far from the spike at y = {y}"
+            );
+        }
+        moved = moved.max(z - z_new);
+    }
+    assert!(moved > 1e-4, "the spike removed nothing: {moved}");
     let bad = UpdateOptions {
         multiplier: f64::NAN,
         ..none()
