@@ -14,7 +14,8 @@
 //! the right-hand side) on the same profiles and lap keeps the spin excess within 0.55 rad/s and
 //! |ξ| ≤ 0.014. So the fix belongs in `dynamics` (BDF tolerances in the contact wall: the spin
 //! tolerance of 1e-2 rad/s lets the corrector drift; 1e-4 brings it down to 2 rad/s), which
-//! this test's ignored half waits for.
+//! the closed loop guards against by rejecting a lap whose spin leaves free rolling by more
+//! than 10 % (the fallbacks then run it; see `MAX_SPIN_SLIP` in `longterm/run.rs`).
 
 use std::path::Path;
 use wheelwear::dynamics::scenario::Scenario;
@@ -144,15 +145,14 @@ fn spike_lap_wears_normally_when_the_spin_follows_its_torque() {
     }
 }
 
-/// The closed-loop lap itself (default BDF, as `wear` runs it). Ignored until the dynamics
-/// integrates the spin consistently in the flange-contact wall (module doc). Today: spin excess
-/// 83 rad/s and a step of 0.062 / 0.505 mm (1L / 1R) from these CSV profiles. The run itself,
-/// from its state.json, took 0.036 / 0.393 mm: the same runaway on a trajectory that differs
-/// in the last digits. It passes once the step is of the order of its neighbours' (0.02 mm
-/// bound as above).
+/// The closed-loop lap itself, as `wear` runs it: default BDF lets the spin run away here (83
+/// rad/s excess and a step of 0.062 / 0.505 mm from these CSV profiles; the run itself took
+/// 0.036 / 0.393 mm on a trajectory that differs in the last digits), so the lap's gross-slip
+/// check (|ω·r0/V − 1| > 0.1) reruns it through the fallbacks (tight BDF: 37 rad/s, rejected
+/// too; Tsit45). The step must be of the order of its neighbours' (0.02 mm bound as above), and
+/// if the default lap ran away the evolution row must say which fallback replaced it.
 #[test]
-#[ignore = "BDF spin runaway in dynamics (see module doc); fails until dynamics is fixed"]
-fn closed_loop_spike_lap_keeps_an_ordinary_step() {
+fn closed_loop_spike_lap_falls_back_and_keeps_an_ordinary_step() {
     let sc = scenario();
     let r0 = sc.model.wheelsets[0].nominal_radius_m;
     let (spin, xi) = spin_and_creep(&lap(&sc, Integrator::Bdf), r0);
@@ -167,9 +167,16 @@ fn closed_loop_spike_lap_keeps_an_ordinary_step() {
     let row = run.step(&mut |_| {}).unwrap();
     let step = [0, 1].map(|s| row.wheels[0][s].step_max_depth_m);
     assert!(
-        spin < 2.0 && step.iter().all(|&d| d < 2e-5),
-        "spin excess {spin:.2} rad/s, |xi| {xi:.3}, lap step {:.4} / {:.4} mm",
+        step.iter().all(|&d| d < 2e-5),
+        "default BDF: spin excess {spin:.2} rad/s, |xi| {xi:.3}; lap step {:.4} / {:.4} mm, \
+         fallback {:?}",
         step[0] * 1e3,
-        step[1] * 1e3
+        step[1] * 1e3,
+        row.dynamics_fallback
     );
+    // 0.1 of free rolling at 40 m/s is ≈ 8.7 rad/s: a lap beyond it must have been rerun.
+    if spin > 0.1 * 40.0 / r0 {
+        let note = row.dynamics_fallback.as_deref().unwrap_or("");
+        assert!(note.contains("gross slip"), "no fallback note: {note:?}");
+    }
 }

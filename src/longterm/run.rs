@@ -73,6 +73,39 @@ const FALLBACKS: [Fallback; 2] = [
     },
 ];
 
+/// Largest slip of a wheelset's spin from free rolling, |ω·r0/V − 1|, a lap may show. The
+/// physical spread is the rolling-radius difference: ≈ 0.035 for a saturated flange contact at
+/// r = 0.476 m (free wheelset, no traction or braking); 0.1 is three times that. BDF at its
+/// default spin tolerance has been seen to let the spin run away to ~2× free rolling during a
+/// flange-only, inner-wheel-lifted stretch on worn 1:20 wheels (ξ ≈ −0.8 on both treads, 0.4 mm
+/// of wear in one lap; the recorded wheel–rail torque braked the wheelset while the integrated
+/// spin accelerated — tests/longterm_spin_runaway.rs); Tsit45 keeps it within 0.6 rad/s there.
+const MAX_SPIN_SLIP: f64 = 0.1;
+
+/// The first sample whose spin breaks [`MAX_SPIN_SLIP`], as a contact failure naming it.
+fn spin_runaway(h: &TimeHistory, radii_m: &[f64], speed_mps: f64) -> Option<DynamicsError> {
+    for s in &h.samples {
+        for (w, ws) in s.wheelsets.iter().enumerate() {
+            let r0 = radii_m.get(w).copied().unwrap_or(0.46);
+            let slip = ws.spin_rad_s * r0 / speed_mps - 1.0;
+            if slip.abs() > MAX_SPIN_SLIP {
+                return Some(DynamicsError::Contact {
+                    t_s: s.t_s,
+                    s_m: s.s_m,
+                    wheel: format!("{n}L/{n}R", n = w + 1),
+                    what: format!(
+                        "gross slip: spin {:.3}× free rolling (|ω·r0/V − 1| = {:.3} > \
+                         {MAX_SPIN_SLIP}), an integrator spin runaway",
+                        1.0 + slip,
+                        slip.abs()
+                    ),
+                });
+            }
+        }
+    }
+    None
+}
+
 /// A long-distance wear run over a scenario.
 pub struct WearRun {
     sc: Scenario,
@@ -249,7 +282,20 @@ impl WearRun {
         let mut failed: Vec<String> = Vec::new();
         for fb in std::iter::once(None).chain(FALLBACKS.iter().map(Some)) {
             let ro = fb.map_or_else(|| base.clone(), |f| f.options(&base));
-            match simulate(&sys, &ro, progress) {
+            let radii: Vec<f64> = self
+                .sc
+                .model
+                .wheelsets
+                .iter()
+                .map(|w| w.nominal_radius_m)
+                .collect();
+            let run = simulate(&sys, &ro, progress)
+                .map_err(|f| f.error)
+                .and_then(|r| match spin_runaway(&r.history, &radii, o.speed_mps) {
+                    Some(e) => Err(e),
+                    None => Ok(r),
+                });
+            match run {
                 Ok(r) if r.history.samples.is_empty() => {
                     return Err(LongtermError::Invalid(
                         "the dynamics recorded no sample".into(),
@@ -265,9 +311,9 @@ impl WearRun {
                     });
                     return Ok((r.history, note));
                 }
-                Err(f) => match fb {
-                    None => first = Some(f.error),
-                    Some(fb) => failed.push(format!("{}: {}", fb.name, f.error)),
+                Err(e) => match fb {
+                    None => first = Some(e),
+                    Some(fb) => failed.push(format!("{}: {e}", fb.name)),
                 },
             }
         }
