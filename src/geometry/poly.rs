@@ -133,6 +133,41 @@ impl Poly {
         c1 + t * (2.0 * c2 + 3.0 * c3 * t)
     }
 
+    /// Signed ranges over [a, b]: ((min z'', max z''), (lower, upper bound of z')). z'' is
+    /// exact (piecewise linear: extremes at knots or at the range's ends); z' is bounded by its
+    /// knot and end values ∓ `max|z''|·h/2`. Beyond the end knots z'' = 0 and z' = end slope.
+    pub fn ranges(&self, a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
+        let n = self.y.len();
+        let outside = a < self.y[0] || b > self.y[n - 1];
+        let (a, b) = (a.max(self.y[0]), b.min(self.y[n - 1]));
+        if b < a || b.is_nan() || a.is_nan() {
+            let e = self.eval(a.min(b));
+            return ((0.0, 0.0), (e.slope, e.slope));
+        }
+        let (ea, eb) = (self.eval(a), self.eval(b));
+        let (mut d2lo, mut d2hi) = (ea.second.min(eb.second), ea.second.max(eb.second));
+        let (mut d1lo, mut d1hi) = (ea.slope.min(eb.slope), ea.slope.max(eb.slope));
+        if outside {
+            d2lo = d2lo.min(0.0);
+            d2hi = d2hi.max(0.0);
+        }
+        let (ia, ib) = (self.interval(a), self.interval(b));
+        let mut h_max: f64 = 0.0;
+        for i in ia..=ib.min(n - 2) {
+            h_max = h_max.max(self.y[i + 1] - self.y[i]);
+            for j in [i, i + 1] {
+                if self.y[j] >= a && self.y[j] <= b {
+                    d2lo = d2lo.min(self.m[j]);
+                    d2hi = d2hi.max(self.m[j]);
+                    d1lo = d1lo.min(self.s[j]);
+                    d1hi = d1hi.max(self.s[j]);
+                }
+            }
+        }
+        let bow = 0.5 * d2lo.abs().max(d2hi.abs()) * h_max;
+        ((d2lo, d2hi), (d1lo - bow, d1hi + bow))
+    }
+
     /// (max |z''|, a bound on max |z'|) over [a, b] (clamped to the knot range; beyond the ends
     /// the continuation is linear, z'' = 0, slope = end slope).
     pub fn bounds(&self, a: f64, b: f64) -> (f64, f64) {
@@ -183,6 +218,30 @@ mod tests {
                     p.name()
                 );
                 assert_eq!(f.z, q.z(y));
+            }
+        }
+    }
+
+    /// The signed ranges hold on a dense sample of S1002 windows (exact for z'', conservative for
+    /// z'; same tolerances as the absolute bounds: rounding of values up to 2e5 /m).
+    #[test]
+    fn signed_ranges_cover_every_sample_in_the_window() {
+        let p = Profile::s1002();
+        let q = Poly::new(&p);
+        for w in 0..262 {
+            let a = -0.0705 + w as f64 * 0.5e-3;
+            let ((d2lo, d2hi), (d1lo, d1hi)) = q.ranges(a, a + 0.5e-3);
+            for k in 0..=100 {
+                let e = q.eval(a + 0.5e-3 * k as f64 / 100.0);
+                let tol2 = 1e-12 * d2lo.abs().max(d2hi.abs()) + 1e-12;
+                assert!(
+                    e.second >= d2lo - tol2 && e.second <= d2hi + tol2,
+                    "z'' at {a}"
+                );
+                assert!(
+                    e.slope >= d1lo - 1e-12 && e.slope <= d1hi + 1e-12,
+                    "z' at {a}"
+                );
             }
         }
     }

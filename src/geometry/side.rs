@@ -15,8 +15,11 @@
 //! own spline evaluation and refines every candidate of every scan without shortcuts. The scan
 //! itself is in [`scan`].
 
+mod hidden;
 mod scan;
 mod track;
+
+use hidden::IntervalBounds;
 
 use super::poly::Poly;
 use super::setup::PlacedRail;
@@ -83,6 +86,12 @@ pub(crate) struct SideGeom {
     scan_zeta: Vec<f64>,
     rail_lo: f64,
     rail_hi: f64,
+    /// Wheel bounds per scan interval [y_j, y_{j+1}] (`hidden`).
+    intervals: Vec<IntervalBounds>,
+    /// max(−z_r'', 0) over the whole rail (1/m).
+    rail_d2_neg: f64,
+    /// A bound on |z_r'| over the whole rail.
+    rail_d1_abs: f64,
     /// The flange tip (lowest wheel point at y < 0), if interior to the profile.
     pub y_tip: Option<f64>,
     /// H at scan point k in slot k + 1 (slots 0 and n + 1 and those outside the scanned window
@@ -110,11 +119,25 @@ impl SideGeom {
             .min_by(|&a, &b| scan_z[a].total_cmp(&scan_z[b]));
         let y_tip = tip.filter(|&k| k > 0).map(|k| w0 + k as f64 * scan_step_m);
         let (rail_lo, rail_hi) = rail.profile.y_range();
+        let wheel_poly = Poly::new(wheel);
+        let rail_poly = Poly::new(&rail.profile);
+        let intervals = (0..n)
+            .map(|j| {
+                let a = w0 + j as f64 * scan_step_m;
+                let ((d2lo, d2hi), (d1lo, d1hi)) = wheel_poly.ranges(a, a + scan_step_m);
+                IntervalBounds {
+                    w2_max: d2hi,
+                    w2_abs: d2lo.abs().max(d2hi.abs()),
+                    w1_abs: d1lo.abs().max(d1hi.abs()),
+                }
+            })
+            .collect();
+        let ((r2lo, _), (r1lo, r1hi)) = rail_poly.ranges(rail_lo, rail_hi);
         Self {
             wheel: wheel.clone(),
             rail: rail.profile.clone(),
-            wheel_poly: Poly::new(wheel),
-            rail_poly: Poly::new(&rail.profile),
+            wheel_poly,
+            rail_poly,
             off_w,
             off_r: rail.offset_m,
             r0,
@@ -127,6 +150,9 @@ impl SideGeom {
             scan_z,
             rail_lo,
             rail_hi,
+            intervals,
+            rail_d2_neg: (-r2lo).max(0.0),
+            rail_d1_abs: r1lo.abs().max(r1hi.abs()),
             y_tip,
             scratch: vec![f64::INFINITY; n + 2],
             last: Scan::default(),

@@ -121,6 +121,12 @@ impl SideGeom {
         }
         // Refine in ascending order of the sampled value, skipping what provably cannot come
         // within `margin_m` of the lowest refined value (module doc).
+        // Scan indices of the candidates: their brackets are covered (`hidden`).
+        let mut covered = [0usize; MAX_MINIMA];
+        for (k, m) in covered.iter_mut().zip(&scan.mins[..scan.n]) {
+            *k = ((m.yp - self.scan_y0) / self.scan_h).round() as usize;
+        }
+        let n_candidates = scan.n;
         let mut best = f64::INFINITY;
         let mut kept = 0;
         for i in 0..scan.n {
@@ -140,6 +146,15 @@ impl SideGeom {
             scan.mins[kept] = r;
             kept += 1;
         }
+        // A lower minimum between samples outside every bracket (worn profiles).
+        self.hidden_minima(
+            (ys, n_s, c),
+            (k_lo, k_hi),
+            &covered[..n_candidates],
+            &mut scan,
+            &mut kept,
+            best,
+        );
         scan.n = kept;
         // Refinement can reorder nearly equal minima.
         scan.mins[..scan.n].sort_by(|a, b| a.h.total_cmp(&b.h));
