@@ -6,7 +6,8 @@
 //! `z = −H_L`. F is continuous (a minimum of smooth functions) and increasing (raising the left
 //! wheel by roll lifts it by ≈ its lateral lever arm): it is solved by Newton's method with the
 //! envelope-theorem derivative `F' = ∂H_L/∂θ_L + ∂H_R/∂θ_R`, safeguarded by bisection on the
-//! bracket the signs of F provide (needed where the contact point jumps and F has a kink).
+//! bracket the signs of F provide (needed where the contact point jumps and F has a kink);
+//! after `NEWTON_ONLY_ITERATIONS` a step that does not halve |F| is followed by a bisection.
 //! |F| is the gap the right wheel still has when the left one touches; the search stops when it
 //! is below `tolerance_m`. Warm starts pass the previous roll (and vertical position, which the
 //! search recomputes and does not need). A second contact point is a further local gap minimum,
@@ -26,6 +27,12 @@ use super::{GeometryError, Side, invalid};
 /// Largest remaining gap (m, SPEC §2 tolerance) accepted when the roll bracket has collapsed
 /// at a contact jump.
 pub const JUMP_ACCEPT_M: f64 = 1e-6;
+
+/// Iterations of plain safeguarded Newton (every solve of the tests' tables needs ≤ 10); after
+/// them a step that did not halve |F| is followed by a bisection of the roll bracket, so that
+/// Newton cannot cycle on a kinked F (the lowest minimum switching between two minima of nearly
+/// equal depth at each step): the bracket then at least halves every second iteration.
+const NEWTON_ONLY_ITERATIONS: u32 = 12;
 
 /// Contact angle (rad) above which a contact point is on the flange (the dynamics' flange
 /// threshold); the second point of a wheel is preferably on the other part (tread vs flange).
@@ -260,9 +267,11 @@ impl ContactSearch {
         let (mut lo, mut hi) = (-max, max);
         let mut last_f = f64::NAN;
         let tol = self.opts.tolerance_m;
-        // At a contact jump F is discontinuous in θ (the main point switches between two
-        // minima of nearly equal depth); once the bracket has collapsed, the remaining gap is
-        // accepted if it meets the SPEC's 1e-6 m.
+        // The true F is continuous (a minimum over the wheel; at a contact jump it only has a
+        // kink). A computed F can still jump where the scan misses the lowest minimum — by at
+        // most the bound of `side::hidden`, ≲ 0.03 µm on the worn profiles seen. Once the
+        // bracket has collapsed onto such a jump, the remaining gap is accepted if it meets the
+        // SPEC's 1e-6 m.
         let converged = |f: f64, lo: f64, hi: f64| {
             f.abs() <= tol || (hi - lo < 1e-14 && f.abs() <= JUMP_ACCEPT_M)
         };
@@ -329,6 +338,7 @@ impl ContactSearch {
                 (lo, hi) = (-max, max);
                 (ml, mr) = (vl.mins[0], vr.mins[0]);
             }
+            let stalled = it > NEWTON_ONLY_ITERATIONS && f.abs() > 0.5 * last_f.abs();
             last_f = f;
             if (th >= max && f < 0.0) || (th <= -max && f > 0.0) {
                 return Err(GeometryError::RollOutOfRange {
@@ -343,7 +353,7 @@ impl ContactSearch {
             }
             let fp = ml.dh_dtheta + mr.dh_dtheta;
             let mut tn = th - f / fp;
-            if fp.is_nan() || fp <= 0.0 || !tn.is_finite() {
+            if fp.is_nan() || fp <= 0.0 || !tn.is_finite() || stalled {
                 tn = 0.5 * (lo + hi);
             } else if tn >= hi || tn <= lo {
                 // Newton leaves the bracket: bisect, or try the bound itself when the bracket

@@ -19,6 +19,8 @@
 //! side) are skipped; where a second point can exist (the bound straddles the margin) the
 //! candidate is refined exactly as without the shortcut. Candidates at the end of the scanned
 //! range are always refined. In the reference mode (`full_scan`) every candidate is refined.
+//! Minima the samples do not show as candidates, or that a candidate's refinement can miss,
+//! are searched afterwards on the same kind of bound (`hidden`).
 
 use super::{MAX_MINIMA, Minimum, Scan, SideGeom};
 
@@ -121,12 +123,10 @@ impl SideGeom {
         }
         // Refine in ascending order of the sampled value, skipping what provably cannot come
         // within `margin_m` of the lowest refined value (module doc).
-        // Scan indices of the candidates: their brackets are covered (`hidden`).
-        let mut covered = [0usize; MAX_MINIMA];
-        for (k, m) in covered.iter_mut().zip(&scan.mins[..scan.n]) {
-            *k = ((m.yp - self.scan_y0) / self.scan_h).round() as usize;
-        }
-        let n_candidates = scan.n;
+        // Scan indices of the refined and skipped candidates (`hidden`).
+        let (mut refined, mut skipped) = ([0usize; MAX_MINIMA], [0usize; MAX_MINIMA]);
+        let (mut n_refined, mut n_skipped) = (0, 0);
+        let index = |m: &Minimum| ((m.yp - self.scan_y0) / self.scan_h).round() as usize;
         let mut best = f64::INFINITY;
         let mut kept = 0;
         for i in 0..scan.n {
@@ -136,8 +136,12 @@ impl SideGeom {
                 && m.h > best + margin_m
                 && m.h - self.dip_bound(ys, n_s, c, m.yp) > best + margin_m
             {
+                skipped[n_skipped] = index(&m);
+                n_skipped += 1;
                 continue;
             }
+            refined[n_refined] = index(&m);
+            n_refined += 1;
             // Newton starts at the bracket half's midpoint, as in the reference mode: where a
             // half holds two minima (nearly conformal contact) the start decides which one is
             // found, and the scan must decide it the same way whatever was tracked before.
@@ -150,7 +154,8 @@ impl SideGeom {
         self.hidden_minima(
             (ys, n_s, c),
             (k_lo, k_hi),
-            &covered[..n_candidates],
+            &refined[..n_refined],
+            &skipped[..n_skipped],
             &mut scan,
             &mut kept,
             best,
