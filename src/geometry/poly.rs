@@ -168,6 +168,28 @@ impl Poly {
         ((d2lo, d2hi), (d1lo - bow, d1hi + bow))
     }
 
+    /// [`Self::ranges`] of every cell of a uniform grid (cell = the knot spacing on a uniform
+    /// grid, else 0.1 mm) over the knot range, for [`CellRanges::ranges`].
+    pub fn cell_ranges(&self) -> CellRanges {
+        let n = self.y.len();
+        let (y0, y1) = (self.y[0], self.y[n - 1]);
+        let cell = self.inv_dy.map_or(1e-4, |inv| 1.0 / inv);
+        let cells = ((y1 - y0) / cell).ceil().max(1.0) as usize;
+        CellRanges {
+            y0,
+            y1,
+            inv: 1.0 / cell,
+            cells: (0..cells)
+                .map(|k| {
+                    let a = y0 + k as f64 * cell;
+                    let b = (y0 + (k + 1) as f64 * cell).min(y1);
+                    let ((d2lo, d2hi), (d1lo, d1hi)) = self.ranges(a, b);
+                    [d2lo, d2hi, d1lo, d1hi]
+                })
+                .collect(),
+        }
+    }
+
     /// (max |z''|, a bound on max |z'|) over [a, b] (clamped to the knot range; beyond the ends
     /// the continuation is linear, z'' = 0, slope = end slope).
     pub fn bounds(&self, a: f64, b: f64) -> (f64, f64) {
@@ -191,6 +213,43 @@ impl Poly {
             }
         }
         (m2, m1 + 0.5 * m2 * h_max)
+    }
+}
+
+/// Precomputed signed ranges of z'' and z' per cell of a uniform grid (`Poly::cell_ranges`):
+/// the ranges over [a, b] are the union of the cells' that [a, b] touches — conservative (the
+/// cells reach up to one cell beyond [a, b]) and without evaluating the spline.
+#[derive(Debug, Clone)]
+pub(crate) struct CellRanges {
+    y0: f64,
+    y1: f64,
+    inv: f64,
+    /// Per cell: [min z'', max z'', lower bound of z', upper bound of z'].
+    cells: Vec<[f64; 4]>,
+}
+
+impl CellRanges {
+    /// ((min z'', max z''), (lower, upper bound of z')) over [a, b], or `None` when [a, b] is
+    /// not inside the knot range (or not a range): the caller then uses [`Poly::ranges`], which
+    /// also knows the linear continuation beyond the ends.
+    #[inline]
+    pub fn ranges(&self, a: f64, b: f64) -> Option<((f64, f64), (f64, f64))> {
+        if !(a >= self.y0 && b <= self.y1 && a <= b) {
+            return None;
+        }
+        let last = self.cells.len() - 1;
+        let ka = (((a - self.y0) * self.inv) as usize).min(last);
+        let kb = (((b - self.y0) * self.inv) as usize).min(last);
+        let mut r = self.cells[ka];
+        for c in &self.cells[ka + 1..=kb] {
+            r = [
+                r[0].min(c[0]),
+                r[1].max(c[1]),
+                r[2].min(c[2]),
+                r[3].max(c[3]),
+            ];
+        }
+        Some(((r[0], r[1]), (r[2], r[3])))
     }
 }
 
@@ -243,6 +302,57 @@ mod tests {
                     "z' at {a}"
                 );
             }
+        }
+    }
+
+    /// The cell ranges contain the exact z'' range of every window (a union of exact ranges over
+    /// cells covering it) and bound every sampled z', on the inclined rail (uniform 0.1 mm knots, as the search
+    /// places it) and on S1002 (non-uniform knots), and are not much looser: on windows of
+    /// 0.5 mm the z'' range widens by at most the variation over one cell on each side.
+    #[test]
+    fn cell_ranges_contain_the_exact_ranges() {
+        let rail = Profile::uic60()
+            .rotated(0.025)
+            .and_then(|r| r.resampled(1e-4))
+            .unwrap();
+        for p in [rail, Profile::s1002()] {
+            let q = Poly::new(&p);
+            let cr = q.cell_ranges();
+            let (lo, hi) = p.y_range();
+            let mut n = 0;
+            for k in 0..2000 {
+                let a = lo + (hi - lo - 6e-4) * k as f64 / 2000.0;
+                let b = a + 5e-4 + 1e-4 * (k % 7) as f64 / 7.0;
+                let Some(((c2lo, c2hi), (c1lo, c1hi))) = cr.ranges(a, b) else {
+                    continue;
+                };
+                n += 1;
+                let ((e2lo, e2hi), _) = q.ranges(a, b);
+                let tol = 1e-12 * (e2lo.abs() + e2hi.abs()) + 1e-12;
+                assert!(
+                    c2lo <= e2lo + tol && c2hi >= e2hi - tol,
+                    "{} z'' at {a}",
+                    p.name()
+                );
+                // z' is bounded, not exact, either way (a cell's bow uses its own z'', so the
+                // union can be tighter than the window's bound): check it on samples.
+                for i in 0..=50 {
+                    let e = q.eval(a + (b - a) * i as f64 / 50.0);
+                    assert!(
+                        e.slope >= c1lo - 1e-12 && e.slope <= c1hi + 1e-12,
+                        "{} z' at {a}",
+                        p.name()
+                    );
+                }
+                let ((w2lo, w2hi), _) = q.ranges(a - 2e-4, b + 2e-4);
+                assert!(
+                    c2lo >= w2lo - tol && c2hi <= w2hi + tol,
+                    "{} loose at {a}",
+                    p.name()
+                );
+            }
+            assert!(n > 1900, "{} windows checked: {n}", p.name());
+            assert!(cr.ranges(lo - 1e-3, lo).is_none());
         }
     }
 

@@ -21,7 +21,7 @@ mod track;
 
 use hidden::IntervalBounds;
 
-use super::poly::Poly;
+use super::poly::{CellRanges, Poly};
 use super::setup::PlacedRail;
 use crate::profile::{Profile, SplinePoint};
 
@@ -75,6 +75,8 @@ pub(crate) struct SideGeom {
     rail: Profile,
     wheel_poly: Poly,
     rail_poly: Poly,
+    /// The rail's z'', z' ranges per knot cell (`hidden`).
+    rail_cells: CellRanges,
     off_w: f64,
     off_r: f64,
     r0: f64,
@@ -123,21 +125,27 @@ impl SideGeom {
         let rail_poly = Poly::new(&rail.profile);
         let intervals = (0..n)
             .map(|j| {
+                // The interval's ends exactly as `hidden` computes them.
                 let a = w0 + j as f64 * scan_step_m;
-                let ((d2lo, d2hi), (d1lo, d1hi)) = wheel_poly.ranges(a, a + scan_step_m);
+                let b = w0 + (j + 1) as f64 * scan_step_m;
+                let ranges = wheel_poly.ranges(a, b);
+                let ((d2lo, d2hi), (d1lo, d1hi)) = ranges;
                 IntervalBounds {
                     w2_max: d2hi,
                     w2_abs: d2lo.abs().max(d2hi.abs()),
                     w1_abs: d1lo.abs().max(d1hi.abs()),
+                    ranges,
                 }
             })
             .collect();
         let ((r2lo, _), (r1lo, r1hi)) = rail_poly.ranges(rail_lo, rail_hi);
+        let rail_cells = rail_poly.cell_ranges();
         Self {
             wheel: wheel.clone(),
             rail: rail.profile.clone(),
             wheel_poly,
             rail_poly,
+            rail_cells,
             off_w,
             off_r: rail.offset_m,
             r0,

@@ -69,6 +69,9 @@ pub(super) struct IntervalBounds {
     pub w2_abs: f64,
     /// A bound on max |w'|.
     pub w1_abs: f64,
+    /// The wheel's signed ranges ((min w'', max w''), (lower, upper bound of w')) on the
+    /// interval, as `Poly::ranges` gives them.
+    pub ranges: ((f64, f64), (f64, f64)),
 }
 
 impl SideGeom {
@@ -127,7 +130,15 @@ impl SideGeom {
             } else {
                 continue;
             }
-            let (k_min, k_max) = self.curvature_range(ys, n_s, c, a, b);
+            // The wheel's ranges on the whole scan interval are precomputed; a part of it (the
+            // rail ends inside) gets its own.
+            let whole = a == self.scan_y0 + j as f64 * s && b == self.scan_y0 + (j + 1) as f64 * s;
+            let wheel = if whole {
+                iv.ranges
+            } else {
+                self.wheel_poly.ranges(a, b)
+            };
+            let (k_min, k_max) = self.curvature_range_with(ys, n_s, c, a, b, wheel);
             let m = k_max.max(0.0);
             if !may_dip_below(ha.min(hb), m * (b - a) * (b - a) / 8.0, best) {
                 continue;
@@ -221,8 +232,24 @@ impl SideGeom {
     }
 
     /// Lower and upper bounds of H'' (1/m) over the wheel range [a, b] (module doc).
+    #[cfg(test)]
     fn curvature_range(&self, ys: f64, n_s: f64, c: f64, a: f64, b: f64) -> (f64, f64) {
-        let ((w2lo, w2hi), (w1lo, w1hi)) = self.wheel_poly.ranges(a, b);
+        self.curvature_range_with(ys, n_s, c, a, b, self.wheel_poly.ranges(a, b))
+    }
+
+    /// [`Self::curvature_range`] given the wheel's signed ranges on [a, b]; the rail's come from
+    /// its precomputed cells (a conservative union) where the window lies on the rail.
+    #[allow(clippy::too_many_arguments)]
+    fn curvature_range_with(
+        &self,
+        ys: f64,
+        n_s: f64,
+        c: f64,
+        a: f64,
+        b: f64,
+        wheel: ((f64, f64), (f64, f64)),
+    ) -> (f64, f64) {
+        let ((w2lo, w2hi), (w1lo, w1hi)) = wheel;
         let (p, q) = (w1lo * n_s, w1hi * n_s);
         let (du_lo, du_hi) = (c - p.max(q), c - p.min(q));
         let du2_hi = (du_lo * du_lo).max(du_hi * du_hi);
@@ -234,9 +261,11 @@ impl SideGeom {
         let u_at = |y: f64| ys + (self.off_w + y) * c - (self.wheel_poly.z(y) - self.r0) * n_s;
         let (ua, ub) = (u_at(a), u_at(b));
         let bow = w2lo.abs().max(w2hi.abs()) * n_s.abs() * (b - a) * (b - a) / 8.0 + 1e-9;
+        let (ra, rb) = (ua.min(ub) - bow - self.off_r, ua.max(ub) + bow - self.off_r);
         let ((r2lo, r2hi), (r1lo, r1hi)) = self
-            .rail_poly
-            .ranges(ua.min(ub) - bow - self.off_r, ua.max(ub) + bow - self.off_r);
+            .rail_cells
+            .ranges(ra, rb)
+            .unwrap_or_else(|| self.rail_poly.ranges(ra, rb));
         // H'' = w''c − z_r''u'² + z_r'w''n: each term's range from its factors' (bilinear
         // terms take their extremes at the corners).
         let t2 = [r2lo * du2_hi, r2lo * du2_lo, r2hi * du2_hi, r2hi * du2_lo].map(|v| -v);
