@@ -12,9 +12,9 @@ use wheelwear::vehicle::load_vehicle;
 
 /// The lateral primary stiffness is pinned at 2.5 MN/m (the default file has the Y25 pendulum's
 /// 0.6 MN/m): with the softer value the wheelset lingers in the S1002/UIC60 two-point region
-/// (|Y| < 0.5 mm), where method IV's tabulated points and real-time's direct contact search
-/// differ by 0.7 % in worn area — a table-interpolation effect, not a class effect, which would
-/// mask the class-size limit this file checks.
+/// (|Y| < 0.5 mm), where method IV's points, when they were interpolated from the contact table,
+/// differed from real-time's direct contact search by 0.7 % in worn area — a table effect, not a
+/// class effect. Both now search the contact directly at their Y.
 fn scenario() -> Scenario {
     let model = load_vehicle(
         std::path::Path::new("vehicles/wheelset.toml"),
@@ -96,4 +96,30 @@ fn lateral_classes_tend_to_real_time_as_classes_shrink() {
     let (coarse, fine) = (err(200), err(1));
     assert!(fine < coarse, "size 1: {fine:e}, size 200: {coarse:e}");
     assert!(fine < 2e-3, "size 1: {fine:e}");
+}
+
+/// The statistical methods keep tables over ±6 mm after an update (they read them only for the
+/// conicity and warm starts): those rows are the full table's rows bit for bit (both sweep
+/// outward from Y = 0); the 3 mm equivalent conicity agrees to 1e-9 relative (Δr is
+/// interpolated over all the rows, so the ends reach the interior at ~2e-10 — measured), and the
+/// dynamics refuses to run on them rather than clamping Y at 6 mm.
+#[test]
+fn centre_tables_are_the_full_tables_rows_and_refuse_the_dynamics() {
+    let full = scenario();
+    let mut centre = scenario();
+    centre
+        .set_wheels_near_centre(full.wheels.clone(), 6e-3)
+        .unwrap();
+    let (f, c) = (&full.tables[0], &centre.tables[0]);
+    assert_eq!(c.rows().len(), 241);
+    let off = (f.rows().len() - c.rows().len()) / 2;
+    assert_eq!(&f.rows()[off..off + c.rows().len()], c.rows());
+    let (kf, kc) = (f.conicity(&[0.003])[0], c.conicity(&[0.003])[0]);
+    assert!((kf - kc).abs() < 1e-9 * kf, "{kf} vs {kc}");
+    let err = centre
+        .system(40.0, 0.0)
+        .err()
+        .expect("partial tables refused");
+    assert!(err.to_string().contains("±6 mm"), "{err}");
+    assert!(full.system(40.0, 0.0).is_ok());
 }

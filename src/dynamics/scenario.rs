@@ -40,6 +40,17 @@ pub enum ScenarioError {
     /// Speed out of range.
     #[error("speed must be in (0, 120] m/s, got {0} m/s")]
     Speed(f64),
+    /// The tables were built near the centre only (`set_wheels_near_centre`).
+    #[error(
+        "the contact tables cover ±{y_max_mm} mm only (built for a wear method that does not run \
+         the dynamics); the dynamics needs ±{needed_mm} mm"
+    )]
+    PartialTables {
+        /// Half-range of the tables built (mm).
+        y_max_mm: f64,
+        /// Half-range the dynamics needs (mm).
+        needed_mm: f64,
+    },
 }
 
 /// Vehicle, track, irregularities, contact geometry and contact model.
@@ -129,6 +140,31 @@ impl Scenario {
     /// Replaces the wheel profiles and rebuilds the tables; a wheelset whose profiles equal an
     /// earlier one's copies that table instead of recomputing it.
     pub fn set_wheels(&mut self, wheels: Vec<WheelsetProfiles>) -> Result<(), ScenarioError> {
+        let opts = self.table_options;
+        self.set_wheels_over(wheels, &opts)
+    }
+
+    /// As [`Self::set_wheels`], with tables over ±`y_max_m` only (clamped to the full range,
+    /// rounded up to a whole row). For strategies that do not run the dynamics on these profiles
+    /// (the statistical wear methods need the geometry only near the centre, for the equivalent
+    /// conicity): the rows are those of the full table at the same Y bit for bit (the table is
+    /// swept from Y = 0 outward), and [`Self::system`] refuses to run on such tables.
+    pub fn set_wheels_near_centre(
+        &mut self,
+        wheels: Vec<WheelsetProfiles>,
+        y_max_m: f64,
+    ) -> Result<(), ScenarioError> {
+        let mut opts = self.table_options;
+        let rows = (y_max_m / opts.step_m).ceil().max(1.0);
+        opts.y_max_m = (rows * opts.step_m).min(opts.y_max_m);
+        self.set_wheels_over(wheels, &opts)
+    }
+
+    fn set_wheels_over(
+        &mut self,
+        wheels: Vec<WheelsetProfiles>,
+        opts: &TableOptions,
+    ) -> Result<(), ScenarioError> {
         let mut tables: Vec<GeometryTable> = Vec::with_capacity(wheels.len());
         for (w, wp) in wheels.iter().enumerate() {
             if let Some(k) = wheels[..w].iter().position(|o| o == wp) {
@@ -136,7 +172,7 @@ impl Scenario {
                 tables.push(t);
                 continue;
             }
-            let table = match self.tables.get_mut(w) {
+            let table = match self.tables.get_mut(w).filter(|t| t.options() == opts) {
                 Some(old) => {
                     let mut t = old.clone();
                     t.rebuild(wp).map_err(|source| ScenarioError::Geometry {
@@ -145,12 +181,12 @@ impl Scenario {
                     })?;
                     t
                 }
-                None => GeometryTable::build(wp, &self.rails, &self.table_options).map_err(
-                    |source| ScenarioError::Geometry {
+                None => GeometryTable::build(wp, &self.rails, opts).map_err(|source| {
+                    ScenarioError::Geometry {
                         wheelset: w + 1,
                         source,
-                    },
-                )?,
+                    }
+                })?,
             };
             tables.push(table);
         }
@@ -167,6 +203,16 @@ impl Scenario {
     pub fn system(&self, speed_mps: f64, s0_m: f64) -> Result<System<'_>, ScenarioError> {
         if !(speed_mps > 0.0 && speed_mps <= 120.0) {
             return Err(ScenarioError::Speed(speed_mps));
+        }
+        if let Some(t) = self
+            .tables
+            .iter()
+            .find(|t| t.options() != &self.table_options)
+        {
+            return Err(ScenarioError::PartialTables {
+                y_max_mm: t.options().y_max_m * 1e3,
+                needed_mm: self.table_options.y_max_m * 1e3,
+            });
         }
         Ok(System::new(
             &self.model,

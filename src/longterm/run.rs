@@ -21,7 +21,7 @@ use super::depth::wear_depth;
 use super::error::{LongtermError, wheel_label};
 use super::method::{LongtermOptions, Method, Step};
 use super::point_wear::{LoadedPoint, PointWear};
-use super::recompute::{from_search, from_table, loaded_points};
+use super::recompute::{from_search, loaded_points};
 use super::state::{EvolutionRow, ProfileData, RunState, STATE_VERSION, WheelRow};
 use crate::contact::Creepages;
 use crate::dynamics::kinematics::WheelsetMotion;
@@ -81,6 +81,13 @@ const FALLBACKS: [Fallback; 2] = [
 /// of wear in one lap; the recorded wheel–rail torque braked the wheelset while the integrated
 /// spin accelerated — tests/longterm_spin_runaway.rs); Tsit45 keeps it within 0.6 rad/s there.
 const MAX_SPIN_SLIP: f64 = 0.1;
+
+/// Half-range (m) of the geometry tables the statistical methods keep after an update. They
+/// read the tables only for the evolution row's equivalent conicity at 3 mm amplitude (each
+/// class's contact is searched directly at its Y) and for the classes' warm starts; ±6 mm holds
+/// a 3 mm oscillation whose centre a worn, asymmetric wheelset shifts by up to 3 mm, and costs
+/// 241 rows instead of the dynamics' 601.
+const CENTRE_TABLE_M: f64 = 6e-3;
 
 /// The first sample whose spin breaks [`MAX_SPIN_SLIP`], as a contact failure naming it.
 fn spin_runaway(h: &TimeHistory, radii_m: &[f64], speed_mps: f64) -> Option<DynamicsError> {
@@ -176,7 +183,15 @@ impl WearRun {
             .map_err(LongtermError::Invalid)?;
         pw.set_rails(&sc.rails).map_err(LongtermError::Invalid)?;
         let wheels = Self::wheelsets(&sc, &current)?;
-        Self::set_fresh(&mut sc, wheels, state.iteration, state.distance_m())?;
+        // Methods I–IV and real-time run the dynamics on these tables at iteration 0 only.
+        let for_dynamics = state.options.method == Method::ClosedLoop || state.iteration == 0;
+        Self::set_fresh(
+            &mut sc,
+            wheels,
+            state.iteration,
+            state.distance_m(),
+            for_dynamics,
+        )?;
         let mut run = Self {
             sc,
             state,
@@ -207,19 +222,27 @@ impl WearRun {
             .collect()
     }
 
+    /// Fresh tables of `wheels`: over the full range when the dynamics will run on them
+    /// (`for_dynamics`), else over ±[`CENTRE_TABLE_M`] only (the statistical methods read
+    /// nothing else from them).
     fn set_fresh(
         sc: &mut Scenario,
         wheels: Vec<WheelsetProfiles>,
         iteration: u64,
         distance_m: f64,
+        for_dynamics: bool,
     ) -> Result<(), LongtermError> {
         sc.tables.clear();
-        sc.set_wheels(wheels)
-            .map_err(|error| LongtermError::Scenario {
-                iteration,
-                distance_km: distance_m * 1e-3,
-                error,
-            })
+        let r = if for_dynamics {
+            sc.set_wheels(wheels)
+        } else {
+            sc.set_wheels_near_centre(wheels, CENTRE_TABLE_M)
+        };
+        r.map_err(|error| LongtermError::Scenario {
+            iteration,
+            distance_km: distance_m * 1e-3,
+            error,
+        })
     }
 
     /// The run's state (what a checkpoint holds).
@@ -334,7 +357,7 @@ impl WearRun {
         let (it, dist) = (self.state.iteration, self.state.distance_m());
         if it > 0 {
             let w = Self::wheelsets(&self.sc, &self.initial)?;
-            Self::set_fresh(&mut self.sc, w, it, dist)?;
+            Self::set_fresh(&mut self.sc, w, it, dist, true)?;
         }
         let h = self.dynamics(progress).map(|(h, _)| h);
         if it > 0 {
@@ -346,7 +369,7 @@ impl WearRun {
                 .map(|(_, p)| Ok([p[0].profile()?, p[1].profile()?]))
                 .collect::<Result<_, LongtermError>>()?;
             let w = Self::wheelsets(&self.sc, &cur)?;
-            Self::set_fresh(&mut self.sc, w, it, dist)?;
+            Self::set_fresh(&mut self.sc, w, it, dist, false)?;
         }
         let h = h?;
         let o = &self.state.options;
@@ -443,12 +466,42 @@ impl WearRun {
         let classes = std::mem::take(&mut self.classes);
         let mut result = Ok(());
         'outer: for (w, cs) in classes.iter().enumerate() {
+            let profiles = [self.profile(w, 0).clone(), self.profile(w, 1).clone()];
+            let mut search = match self.contact_search(w, &profiles) {
+                Ok(s) => s,
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+            };
+            // Each class's contact found directly at its Y, warm-started from the centre
+            // table's row nearest to it (the sweep's solution there, or its end row).
             for c in cs {
-                let sample = self.sc.contact_tables[w].lookup(c.y_rel_m);
+                let guess = self.sc.tables[w].lookup(c.y_rel_m);
+                let sol = match search.solve(c.y_rel_m, 0.0, Some((guess.z_m, guess.roll_rad))) {
+                    Ok(sol) => sol,
+                    Err(e) => {
+                        result = Err(self.wheel_err(
+                            w,
+                            0,
+                            format!(
+                                "contact search at the class Y = {:.3} mm: {e}",
+                                c.y_rel_m * 1e3
+                            ),
+                        ));
+                        break 'outer;
+                    }
+                };
                 for side in 0..2 {
-                    let cands = from_table(&sample.wheels[side]);
-                    let pts =
-                        loaded_points(side, &cands, c.wheel_load_n[side], &c.motion, sample.y_m);
+                    let wc = sol.wheel(if side == 0 { Side::Left } else { Side::Right });
+                    let cands = match from_search(wc, &self.pw.material) {
+                        Ok(c) => c,
+                        Err(e) => {
+                            result = Err(self.wheel_err(w, side, e));
+                            break 'outer;
+                        }
+                    };
+                    let pts = loaded_points(side, &cands, c.wheel_load_n[side], &c.motion, sol.y_m);
                     for p in pts.iter().flatten() {
                         let at = c.y_rel_m;
                         if let Err(e) =
@@ -575,7 +628,14 @@ impl WearRun {
     ) -> Result<&EvolutionRow, LongtermError> {
         let wheels = Self::wheelsets(&self.sc, &new)?;
         let it = self.state.iteration + 1;
-        Self::set_fresh(&mut self.sc, wheels, it, self.state.distance_m())?;
+        let for_dynamics = self.state.options.method == Method::ClosedLoop;
+        Self::set_fresh(
+            &mut self.sc,
+            wheels,
+            it,
+            self.state.distance_m(),
+            for_dynamics,
+        )?;
         self.state.laps_done += m;
         self.state.iteration = it;
         self.state.current = new
@@ -654,6 +714,18 @@ impl WearRun {
         self.finish_update(new, frac, &steps, start)
     }
 
+    /// A direct contact search of wheelset `w` with profiles `p` (left, right), with the
+    /// options of the geometry tables.
+    fn contact_search(&self, w: usize, p: &[Profile; 2]) -> Result<ContactSearch, LongtermError> {
+        let mut opts = self.sc.table_options.search;
+        opts.second_point_tol_m = self.sc.table_options.second_point_tol_m;
+        let wp = self.sc.wheels[w]
+            .with_profiles(p[0].clone(), p[1].clone())
+            .map_err(|e| LongtermError::Invalid(e.to_string()))?;
+        ContactSearch::new(&wp, &self.sc.rails, &opts)
+            .map_err(|e| self.wheel_err(w, 0, format!("contact search setup: {e}")))
+    }
+
     #[allow(clippy::needless_range_loop)] // side indexes accumulators, profiles and wheels alike
     fn real_time_samples(
         &mut self,
@@ -664,22 +736,12 @@ impl WearRun {
         let n = h.samples.len();
         let d = self.state.lap_m / n as f64 * frac;
         let v = self.state.options.speed_mps;
-        let mut search_opts = self.sc.table_options.search;
-        search_opts.second_point_tol_m = self.sc.table_options.second_point_tol_m;
         let nw = self.sc.wheels.len();
         let mut profiles: Vec<[Profile; 2]> = (0..nw)
             .map(|w| [self.profile(w, 0).clone(), self.profile(w, 1).clone()])
             .collect();
-        let search_of =
-            |this: &Self, w: usize, p: &[Profile; 2]| -> Result<ContactSearch, LongtermError> {
-                let wp = this.sc.wheels[w]
-                    .with_profiles(p[0].clone(), p[1].clone())
-                    .map_err(|e| LongtermError::Invalid(e.to_string()))?;
-                ContactSearch::new(&wp, &this.sc.rails, &search_opts)
-                    .map_err(|e| this.wheel_err(w, 0, format!("contact search setup: {e}")))
-            };
         let mut searches = (0..nw)
-            .map(|w| search_of(self, w, &profiles[w]))
+            .map(|w| self.contact_search(w, &profiles[w]))
             .collect::<Result<Vec<_>, _>>()?;
         let mut warm: Vec<Option<(f64, f64)>> = vec![None; nw];
         let dy = self.state.options.grid_dy_m;
@@ -718,7 +780,7 @@ impl WearRun {
                     }
                 }
                 if changed {
-                    searches[w] = search_of(self, w, &profiles[w])?;
+                    searches[w] = self.contact_search(w, &profiles[w])?;
                 }
             }
             if k % 64 == 0 {
