@@ -180,3 +180,34 @@ fn closed_loop_spike_lap_falls_back_and_keeps_an_ordinary_step() {
         assert!(note.contains("gross slip"), "no fallback note: {note:?}");
     }
 }
+
+/// After a lap that needed a fallback, the next lap starts at that fallback
+/// (`RunState::dynamics_level`) instead of failing the default first: its evolution row says
+/// the fallback was kept, and the level survives the checkpoint. Needs the default lap of
+/// these profiles to fail (it does: the spin runs away, see above); asserted, not assumed.
+#[test]
+fn a_lap_after_a_fallback_starts_with_that_fallback() {
+    let sc = scenario();
+    let lap_m = sc.track.length_m();
+    let o = LongtermOptions {
+        method: Method::ClosedLoop,
+        step: Step::Multiplier { laps: 1.0 },
+        distance_m: 2.0 * lap_m,
+        ..LongtermOptions::default()
+    };
+    let mut run = WearRun::new(sc, o).unwrap();
+    let first = run.step(&mut |_| {}).unwrap().dynamics_fallback.clone();
+    let note = first.expect("the default lap of the spike profiles fails");
+    assert!(note.contains("after:"), "{note}");
+    let level = run.state().dynamics_level;
+    assert!(level >= 1, "level {level}");
+    let json = serde_json::to_string(run.state()).unwrap();
+    let back: wheelwear::longterm::RunState = serde_json::from_str(&json).unwrap();
+    assert_eq!(back.dynamics_level, level);
+    let second = run.step(&mut |_| {}).unwrap().dynamics_fallback.clone();
+    let note = second.unwrap_or_default();
+    assert!(
+        note.contains("kept from an earlier lap") || run.state().dynamics_level > level,
+        "second lap: {note:?}"
+    );
+}

@@ -157,6 +157,7 @@ impl WearRun {
             current: profiles,
             evolution: Vec::new(),
             wall_s: 0.0,
+            dynamics_level: 0,
         };
         Self::resume(sc, state)
     }
@@ -277,13 +278,16 @@ impl WearRun {
 
     /// The dynamics over one lap. A lap that stops (wheel lift, flange climb, integrator
     /// failure, …) is run again with the fallbacks of [`FALLBACKS`]; the first one that runs the
-    /// lap is used and named in the returned note. Every attempt is deterministic, so a resumed
-    /// run takes the same path bit for bit. If all fail, the error of the default run is
-    /// returned with those of the fallbacks appended.
+    /// lap is used and named in the returned note, with its level in the chain (0 the default).
+    /// The chain starts at `level` (the closed loop passes the level of its last lap that
+    /// needed a fallback, see `RunState::dynamics_level`). Every attempt is deterministic and
+    /// the level is in the checkpoint, so a resumed run takes the same path bit for bit. If all
+    /// fail, the error of the first attempt is returned with those of the others appended.
     fn dynamics(
         &self,
         progress: &mut dyn FnMut(f64),
-    ) -> Result<(TimeHistory, Option<String>), LongtermError> {
+        level: usize,
+    ) -> Result<(TimeHistory, Option<String>, usize), LongtermError> {
         let it = self.state.iteration + 1;
         let km = self.state.distance_m() * 1e-3;
         let o = &self.state.options;
@@ -303,7 +307,8 @@ impl WearRun {
         };
         let mut first: Option<DynamicsError> = None;
         let mut failed: Vec<String> = Vec::new();
-        for fb in std::iter::once(None).chain(FALLBACKS.iter().map(Some)) {
+        let chain = std::iter::once(None).chain(FALLBACKS.iter().map(Some));
+        for (k, fb) in chain.enumerate().skip(level.min(FALLBACKS.len())) {
             let ro = fb.map_or_else(|| base.clone(), |f| f.options(&base));
             let radii: Vec<f64> = self
                 .sc
@@ -325,22 +330,24 @@ impl WearRun {
                     ));
                 }
                 Ok(r) => {
-                    let note = fb.map(|f| {
-                        format!(
-                            "lap run with {} after: {}",
-                            f.name,
-                            first.as_ref().map_or(String::new(), |e| e.to_string())
-                        )
+                    let note = fb.map(|f| match &first {
+                        Some(e) => format!("lap run with {} after: {e}", f.name),
+                        None => format!(
+                            "lap run with {} (kept from an earlier lap that needed it)",
+                            f.name
+                        ),
                     });
-                    return Ok((r.history, note));
+                    return Ok((r.history, note, k));
                 }
-                Err(e) => match fb {
-                    None => first = Some(e),
-                    Some(fb) => failed.push(format!("{}: {e}", fb.name)),
+                Err(e) => match (&first, fb) {
+                    (None, _) => first = Some(e),
+                    (Some(_), fb) => {
+                        failed.push(format!("{}: {e}", fb.map_or("the default BDF", |f| f.name)))
+                    }
                 },
             }
         }
-        let error = first.expect("the default run was attempted");
+        let error = first.expect("at least one attempt was made");
         Err(LongtermError::Dynamics {
             iteration: it,
             distance_km: km,
@@ -359,7 +366,7 @@ impl WearRun {
             let w = Self::wheelsets(&self.sc, &self.initial)?;
             Self::set_fresh(&mut self.sc, w, it, dist, true)?;
         }
-        let h = self.dynamics(progress).map(|(h, _)| h);
+        let h = self.dynamics(progress, 0).map(|(h, _, _)| h);
         if it > 0 {
             let cur: Vec<[Profile; 2]> = self
                 .sc
@@ -582,7 +589,8 @@ impl WearRun {
         let mut retry = None;
         let accs = match method {
             Method::ClosedLoop => {
-                let (h, note) = self.dynamics(progress)?;
+                let (h, note, level) = self.dynamics(progress, self.state.dynamics_level)?;
+                self.state.dynamics_level = level;
                 retry = note;
                 self.accumulate_history(&h)?
             }

@@ -110,6 +110,12 @@ pub struct RunState {
     pub evolution: Vec<EvolutionRow>,
     /// Wall time spent so far (s), summed over resumed sessions.
     pub wall_s: f64,
+    /// Closed loop: how many attempts of the dynamics' chain (default, then the fallbacks) the
+    /// next lap skips — the level of the last lap that needed a fallback (0: start with the
+    /// default). Profiles only wear on, so a lap that needed a fallback is followed by laps that
+    /// would mostly fail the same way; starting there saves the failed attempts.
+    #[serde(default)]
+    pub dynamics_level: usize,
 }
 
 impl RunState {
