@@ -11,6 +11,7 @@
 pub mod classes;
 pub mod depth;
 pub mod error;
+pub mod limits;
 pub mod method;
 pub mod point_wear;
 pub mod recompute;

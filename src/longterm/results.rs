@@ -101,6 +101,9 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
                 "flange_thickness_mm_final": g.as_ref().map(|g| g.flange_thickness_mm).ok(),
                 "flange_height_mm_final": g.as_ref().map(|g| g.flange_height_mm).ok(),
                 "qr_mm_final": g.as_ref().map(|g| g.qr_mm).ok(),
+                // The first update past a reprofiling limit (EN 15313), or null.
+                "reprofiling_limit": super::limits::first_reached(&st.evolution, w, side)
+                    .map(|l| json!({"distance_km": l.distance_km, "what": l.what})),
             }));
         }
     }
@@ -165,6 +168,15 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
             "initial": first.map(|r| r.conicity_3mm.clone()),
             "final": last.map(|r| r.conicity_3mm.clone()),
         },
+        // The earliest wheel past a reprofiling limit (see `limits`), or null.
+        "reprofiling_limit": per_wheel
+            .iter()
+            .filter_map(|p| {
+                let l = p.get("reprofiling_limit")?;
+                Some((l.get("distance_km")?.as_f64()?, p.get("wheel")?, l.get("what")?))
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(km, wheel, what)| json!({"distance_km": km, "wheel": wheel, "what": what})),
         "per_wheel": per_wheel,
     });
     // Laps the default dynamics could not run (closed loop; see `run::FALLBACKS`).

@@ -309,6 +309,16 @@ pub fn write_study_report(
             num(r.number("/conicity_3mm_final")),
             num(r.number("/flange_thickness_mm_final/left")),
             num(r.number("/flange_thickness_mm_final/right")),
+            num(r.number("/reprofiling_limit/distance_km")),
+            s.pointer("/reprofiling_limit")
+                .filter(|v| !v.is_null())
+                .map_or(String::new(), |l| {
+                    format!(
+                        "{}: {}",
+                        l["wheel"].as_str().unwrap_or("?"),
+                        l["what"].as_str().unwrap_or("?")
+                    )
+                }),
         ]);
         let mut d = vec![spec.label.clone()];
         for k in 0..max_wheels {
@@ -339,6 +349,7 @@ pub fn write_study_report(
             "conicity_3mm_initial": s.get("conicity_3mm_initial"),
             "conicity_3mm_final": s.get("conicity_3mm_final"),
             "flange_thickness_mm_final": s.get("flange_thickness_mm_final"),
+            "reprofiling_limit": s.get("reprofiling_limit"),
         }));
         timing_json.push(json!({"id": spec.id, "wall_s": wall, "wall_s_per_1000_km": per_1000}));
     }
@@ -363,6 +374,8 @@ pub fn write_study_report(
                 "conicity_3mm_final",
                 "flange_thickness_1L_mm_final",
                 "flange_thickness_1R_mm_final",
+                "reprofiling_limit_km",
+                "reprofiling_limit",
             ],
             run_rows,
         )?;
