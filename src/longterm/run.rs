@@ -280,7 +280,8 @@ impl WearRun {
     /// failure, …) is run again with the fallbacks of [`FALLBACKS`]; the first one that runs the
     /// lap is used and named in the returned note, with its level in the chain (0 the default).
     /// The chain starts at `level` (the closed loop passes the level of its last lap that
-    /// needed a fallback, see `RunState::dynamics_level`). Every attempt is deterministic and
+    /// needed a fallback, see `RunState::dynamics_level`) and wraps round to the attempts
+    /// before it. Every attempt is deterministic and
     /// the level is in the checkpoint, so a resumed run takes the same path bit for bit. If all
     /// fail, the error of the first attempt is returned with those of the others appended.
     fn dynamics(
@@ -307,8 +308,14 @@ impl WearRun {
         };
         let mut first: Option<DynamicsError> = None;
         let mut failed: Vec<String> = Vec::new();
-        let chain = std::iter::once(None).chain(FALLBACKS.iter().map(Some));
-        for (k, fb) in chain.enumerate().skip(level.min(FALLBACKS.len())) {
+        // The chain from `level` on, then the attempts before it (a lap the kept fallback cannot
+        // run may still run the default way).
+        let chain: Vec<(usize, Option<&Fallback>)> = std::iter::once(None)
+            .chain(FALLBACKS.iter().map(Some))
+            .enumerate()
+            .collect();
+        let start = level.min(FALLBACKS.len());
+        for &(k, fb) in chain[start..].iter().chain(&chain[..start]) {
             let ro = fb.map_or_else(|| base.clone(), |f| f.options(&base));
             let radii: Vec<f64> = self
                 .sc
@@ -330,13 +337,14 @@ impl WearRun {
                     ));
                 }
                 Ok(r) => {
-                    let note = fb.map(|f| match &first {
-                        Some(e) => format!("lap run with {} after: {e}", f.name),
-                        None => format!(
-                            "lap run with {} (kept from an earlier lap that needed it)",
-                            f.name
-                        ),
-                    });
+                    let name = fb.map_or("the default BDF", |f| f.name);
+                    let note = match (&first, fb) {
+                        (Some(e), _) => Some(format!("lap run with {name} after: {e}")),
+                        (None, Some(_)) => Some(format!(
+                            "lap run with {name} (kept from an earlier lap that needed it)"
+                        )),
+                        (None, None) => None,
+                    };
                     return Ok((r.history, note, k));
                 }
                 Err(e) => match (&first, fb) {
