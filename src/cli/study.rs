@@ -7,7 +7,6 @@
 use super::wear::{CaseEnd, Settings, options, run_case};
 use anyhow::Context;
 use clap::{Args, Subcommand};
-use rayon::prelude::*;
 use serde_json::json;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -201,11 +200,13 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
     {
         setup_stage(&out)?;
     }
-    let todo: Vec<&RunSpec> = mine
+    let mut todo: Vec<&RunSpec> = mine
         .iter()
         .copied()
         .filter(|r| !(a.resume && run_dir(&out, r).join("summary.json").exists()))
         .collect();
+    // Longest first (each run is independent, so the order changes no result).
+    todo.sort_by(|x, y| y.cost_estimate().total_cmp(&x.cost_estimate()));
     if !a.resume {
         for r in &todo {
             let d = run_dir(&out, r);
@@ -239,56 +240,66 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
     );
     let failures = Mutex::new(Vec::new());
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
-    pool.install(|| {
-        todo.par_iter().for_each(|spec| {
-            let t0 = std::time::Instant::now();
-            let pb = multi.insert_before(&overall, indicatif::ProgressBar::new(1));
-            pb.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{prefix:28!} [{bar:25}] {percent:>3}% {msg}",
-                )
+    // Workers take the next run in `todo` order as they free up (rayon's own splitting of a
+    // parallel iterator would not keep the longest-first order).
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let work = |spec: &RunSpec| {
+        let t0 = std::time::Instant::now();
+        let pb = multi.insert_before(&overall, indicatif::ProgressBar::new(1));
+        pb.set_style(
+            indicatif::ProgressStyle::with_template("{prefix:28!} [{bar:25}] {percent:>3}% {msg}")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            pb.set_prefix(spec.label.clone());
-            let progress = |done: f64, total: f64, msg: &str| {
-                pb.set_length(total.max(1.0) as u64);
-                pb.set_position(done as u64);
-                pb.set_message(msg.to_string());
-            };
-            let dir = run_dir(&out, spec);
-            let result = settings(spec)
-                .and_then(|s| run_case(&s, &dir, a.resume, a.stop_after_updates, &progress));
-            pb.finish_and_clear();
-            multi.remove(&pb);
-            overall.inc(1);
-            let line = match &result {
-                Ok(CaseEnd::Finished) => {
-                    format!(
-                        "  done    {} ({:.1} s)",
-                        spec.id,
-                        t0.elapsed().as_secs_f64()
-                    )
-                }
-                Ok(CaseEnd::Stopped { distance_m }) => format!(
-                    "  stopped {} at {:.1} km as asked (checkpoint kept)",
+        );
+        pb.set_prefix(spec.label.clone());
+        let progress = |done: f64, total: f64, msg: &str| {
+            pb.set_length(total.max(1.0) as u64);
+            pb.set_position(done as u64);
+            pb.set_message(msg.to_string());
+        };
+        let dir = run_dir(&out, spec);
+        let result = settings(spec)
+            .and_then(|s| run_case(&s, &dir, a.resume, a.stop_after_updates, &progress));
+        pb.finish_and_clear();
+        multi.remove(&pb);
+        overall.inc(1);
+        let line = match &result {
+            Ok(CaseEnd::Finished) => {
+                format!(
+                    "  done    {} ({:.1} s)",
                     spec.id,
-                    distance_m * 1e-3
-                ),
-                Err(e) => {
-                    let msg = format!("{e:#}");
-                    let _ = write_atomic(&dir.join("error.txt"), msg.as_bytes());
-                    if let Ok(mut f) = failures.lock() {
-                        f.push(format!("{}: {msg}", spec.id));
-                    }
-                    format!("  FAILED  {}: {msg}", spec.id)
-                }
-            };
-            if show {
-                let _ = multi.println(line);
-            } else if !a.quiet {
-                println!("{line}");
+                    t0.elapsed().as_secs_f64()
+                )
             }
-        });
+            Ok(CaseEnd::Stopped { distance_m }) => format!(
+                "  stopped {} at {:.1} km as asked (checkpoint kept)",
+                spec.id,
+                distance_m * 1e-3
+            ),
+            Err(e) => {
+                let msg = format!("{e:#}");
+                let _ = write_atomic(&dir.join("error.txt"), msg.as_bytes());
+                if let Ok(mut f) = failures.lock() {
+                    f.push(format!("{}: {msg}", spec.id));
+                }
+                format!("  FAILED  {}: {msg}", spec.id)
+            }
+        };
+        if show {
+            let _ = multi.println(line);
+        } else if !a.quiet {
+            println!("{line}");
+        }
+    };
+    pool.scope(|sc| {
+        for _ in 0..jobs {
+            sc.spawn(|_| {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(spec) = todo.get(i) else { break };
+                    work(spec);
+                }
+            });
+        }
     });
     overall.finish_and_clear();
     let outcome = wheelwear::report::study::write_study_report(

@@ -114,6 +114,41 @@ pub struct RunSpec {
     pub settings: toml::Table,
 }
 
+impl RunSpec {
+    /// A rough CPU cost of the run (s on a 2020s core; only the order matters), so that the
+    /// runner can start the longest runs first (longest-processing-time-first scheduling: the
+    /// last run to finish is a short one, and every core stays busy to the end). Measured on
+    /// the suspended wheelset over the reference line at 40 m/s: closed loop ≈ 0.005 s/km at
+    /// 1:40 and a 0.05 mm depth step on new wheels, rising as they wear (0.013 s/km by
+    /// 37 000 km: laps on hollow treads need the tight fallbacks; 1:20 ≈ 8× 1:40 from the start),
+    /// methods I–IV ≈ 25 ms per update of m laps, real-time ≈ 20 s/km; the Y25 wagon ≈ 8× the
+    /// wheelset.
+    pub fn cost_estimate(&self) -> f64 {
+        let num = |k: &str| {
+            self.settings
+                .get(k)
+                .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+        };
+        let text = |k: &str| self.settings.get(k).and_then(|v| v.as_str());
+        let km = num("distance_km").unwrap_or(1.354);
+        let steep = text("inclination") == Some("1:20");
+        let wagon = text("vehicle").is_some_and(|v| v.contains("y25"));
+        let base = match text("method").unwrap_or("closed-loop") {
+            "real-time" => 20.0 * km,
+            "closed-loop" => {
+                let step = num("max_depth_step_mm").unwrap_or(0.05);
+                let worn = 1.0 + km / 50_000.0;
+                0.005 * km * worn * (0.05 / step.max(1e-3)) * if steep { 8.0 } else { 1.0 }
+            }
+            _ => {
+                let m = num("multiplier").unwrap_or(100.0).max(1e-3);
+                2.0 + 0.025 * (km / (1.354 * m)).ceil()
+            }
+        };
+        base * if wagon { 8.0 } else { 1.0 }
+    }
+}
+
 /// One comparison of the plan.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GroupPlan {
@@ -408,4 +443,42 @@ pub fn parse_shard(text: &str) -> Result<(usize, usize), StudyError> {
 /// Whether run `index` belongs to shard `k` of `n`.
 pub fn in_shard(index: usize, (k, n): (usize, usize)) -> bool {
     index % n == k - 1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(settings: &str) -> RunSpec {
+        RunSpec {
+            index: 0,
+            id: "x".into(),
+            label: "x".into(),
+            settings: settings.parse().unwrap(),
+        }
+    }
+
+    /// The estimate orders the paper study's runs as their measured wall times do (session 4,
+    /// 2 cores): 130 000 km closed loop (> 460 s) > 1:20 closed loop at 13 000 km (> 230 s) ≈
+    /// real-time over 13 km (267 s) > method IV m = 1 (≈ 300 s) ≫ method IV m = 1000 (5 s);
+    /// and the wagon costs more than the wheelset.
+    #[test]
+    fn cost_estimate_puts_the_long_runs_first() {
+        let long = spec("method = \"closed-loop\"\ndistance_km = 130000\nmax_depth_step_mm = 0.1");
+        let steep = spec("method = \"closed-loop\"\ndistance_km = 13000\ninclination = \"1:20\"");
+        let rt = spec("method = \"real-time\"\ndistance_km = 13");
+        let iv1 = spec("method = \"lateral-classes\"\ndistance_km = 13000\nmultiplier = 1");
+        let iv1000 = spec("method = \"lateral-classes\"\ndistance_km = 13000\nmultiplier = 1000");
+        let c = |s: &RunSpec| s.cost_estimate();
+        assert!(
+            c(&long) > c(&steep) && c(&steep) > c(&iv1000),
+            "{} {}",
+            c(&long),
+            c(&steep)
+        );
+        assert!(c(&rt) > 10.0 * c(&iv1000) && c(&iv1) > 10.0 * c(&iv1000));
+        let wagon = spec("vehicle = \"vehicles/y25.toml\"\nmethod = \"closed-loop\"");
+        let ws = spec("vehicle = \"vehicles/wheelset.toml\"\nmethod = \"closed-loop\"");
+        assert!(c(&wagon) > c(&ws));
+    }
 }
