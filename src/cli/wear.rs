@@ -86,6 +86,11 @@ pub struct Settings {
     /// Gaussian smoothing of the depth before removal, σ (mm; 0 = none) [default 1].
     #[arg(long)]
     pub smoothing_mm: Option<f64>,
+    /// Go on past the reprofiling limits (EN 15313: Sh > 36, Sd < 22, qR < 6.5 mm) instead of
+    /// ending the run at the first update that takes a wheel past one.
+    #[arg(long)]
+    #[serde(default)]
+    pub past_limits: bool,
 }
 
 impl Settings {
@@ -119,6 +124,7 @@ impl Settings {
             class_width_mm: self.class_width_mm.or(base.class_width_mm),
             wear_law: self.wear_law.or(base.wear_law),
             smoothing_mm: self.smoothing_mm.or(base.smoothing_mm),
+            past_limits: self.past_limits || base.past_limits,
         }
     }
 }
@@ -235,6 +241,7 @@ pub(crate) fn options(s: &Settings, track_length_m: f64) -> anyhow::Result<Longt
         },
         law: WearLaw::from_name(s.wear_law.as_deref().unwrap_or("seed"))?,
         smoothing,
+        past_limits: s.past_limits,
         ..LongtermOptions::default()
     };
     o.validate()?;
@@ -440,6 +447,14 @@ pub fn run(a: WearArgs) -> anyhow::Result<()> {
                 last.wheels[0][1].max_depth_m * 1e3,
                 out.display()
             );
+            if st.laps_left() > 1e-9
+                && let Some((wheel, what)) = st.limit_stop()
+            {
+                println!(
+                    "ended at a reprofiling limit: wheel {wheel} {what} at {:.1} km                      (--past-limits goes on)",
+                    st.distance_m() * 1e-3
+                );
+            }
         }
     }
     Ok(())

@@ -107,4 +107,34 @@ mod tests {
         let nan = vec![row(5.0, f64::NAN, f64::NAN, f64::NAN)];
         assert_eq!(first_reached(&nan, 0, 0), None);
     }
+
+    /// A run ends at the update that takes a wheel past a limit (well before its distance),
+    /// and goes on with `past_limits`; a run inside the limits is not finished.
+    #[test]
+    fn a_run_ends_at_a_reprofiling_limit_unless_told_to_go_on() {
+        use crate::longterm::{LongtermOptions, RunState};
+        let mut st = RunState {
+            version: crate::longterm::state::STATE_VERSION,
+            options: LongtermOptions {
+                distance_m: 1e8,
+                ..LongtermOptions::default()
+            },
+            lap_m: 1354.0,
+            iteration: 2,
+            laps_done: 20.0,
+            initial: Vec::new(),
+            current: Vec::new(),
+            evolution: vec![row(0.0, 28.0, 32.5, 10.8), row(27.08, 30.0, 30.0, 9.0)],
+            wall_s: 0.0,
+            dynamics_level: 0,
+        };
+        assert!(!st.finished());
+        st.evolution.push(row(40.0, 36.5, 30.0, 9.0));
+        assert!(st.finished());
+        let (wheel, what) = st.limit_stop().unwrap();
+        assert_eq!(wheel, "1L");
+        assert!(what.starts_with("Sh"), "{what}");
+        st.options.past_limits = true;
+        assert!(!st.finished());
+    }
 }

@@ -139,6 +139,10 @@ pub struct LongtermOptions {
     pub grid_dy_m: f64,
     /// FASTSIM grid of the wear evaluation (default 20 × 20).
     pub fastsim_grid: [usize; 2],
+    /// Go on past the reprofiling limits (`limits`); by default a run ends at the first update
+    /// that takes a wheel past one, as a workshop would take the wheelset out of service.
+    #[serde(default)]
+    pub past_limits: bool,
 }
 
 impl Default for LongtermOptions {
@@ -156,6 +160,7 @@ impl Default for LongtermOptions {
             smoothing: Smoothing::default(),
             grid_dy_m: crate::wear::DEFAULT_GRID_DY_M,
             fastsim_grid: [20, 20],
+            past_limits: false,
         }
     }
 }

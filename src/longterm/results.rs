@@ -168,6 +168,8 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
             "initial": first.map(|r| r.conicity_3mm.clone()),
             "final": last.map(|r| r.conicity_3mm.clone()),
         },
+        // The run ended at a reprofiling limit before its distance (see `limits`).
+        "stopped_at_reprofiling_limit": st.laps_left() > 1e-9 && st.limit_stop().is_some(),
         // The earliest wheel past a reprofiling limit (see `limits`), or null.
         "reprofiling_limit": per_wheel
             .iter()

@@ -129,9 +129,22 @@ impl RunState {
         (self.options.distance_m / self.lap_m - self.laps_done).max(0.0)
     }
 
-    /// Whether the requested distance is reached (to 1e-9 lap).
+    /// Whether the run is over: the requested distance is reached (to 1e-9 lap), or — unless
+    /// the options say `past_limits` — a wheel is past a reprofiling limit.
     pub fn finished(&self) -> bool {
-        self.laps_left() <= 1e-9
+        self.laps_left() <= 1e-9 || (!self.options.past_limits && self.limit_stop().is_some())
+    }
+
+    /// The wheel (label) and limit of the last update if it is past a reprofiling limit
+    /// (`limits`), the first such wheel.
+    pub fn limit_stop(&self) -> Option<(String, String)> {
+        let r = self.evolution.last()?;
+        r.wheels.iter().enumerate().find_map(|(w, pair)| {
+            pair.iter().enumerate().find_map(|(side, x)| {
+                super::limits::broken(x.sh_mm, x.sd_mm, x.qr_mm)
+                    .map(|what| (super::error::wheel_label(w, side), what))
+            })
+        })
     }
 
     /// Writes `dir/checkpoint/` (profile CSVs, then `state.json`), each file atomically.
