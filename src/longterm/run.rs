@@ -41,6 +41,8 @@ struct Fallback {
     integrator: Integrator,
     /// Absolute tolerance of positions (m), `None`: the default.
     atol_position_m: Option<f64>,
+    /// Relative tolerance, `None`: the default.
+    rtol: Option<f64>,
 }
 
 impl Fallback {
@@ -48,6 +50,7 @@ impl Fallback {
         RunOptions {
             integrator: self.integrator,
             atol_position_m: self.atol_position_m.unwrap_or(base.atol_position_m),
+            rtol: self.rtol.unwrap_or(base.rtol),
             ..base.clone()
         }
     }
@@ -60,16 +63,29 @@ impl Fallback {
 /// (250–330 kN) violates the lateral balance by ~150 kN and lifts the other wheel for metres
 /// (/work/notes/robust2.md); with positions to 0.1 µm, or the explicit Tsit45 whose stability
 /// limit resolves the wall anyway, the same lap runs with brief unloadings only.
-const FALLBACKS: [Fallback; 2] = [
+///
+/// The last, tight Tsit45 (rtol 1e-6, positions to 0.1 µm) is for laps on hollow-worn 1:20
+/// treads where every other attempt lifts the inner wheel in the R588 curve for > 2 m on one
+/// trajectory and not on its neighbours (the same lap from the profiles rounded to CSV precision
+/// runs through with plain Tsit45): a knife edge of the integration, not a derailment.
+const FALLBACKS: [Fallback; 3] = [
     Fallback {
         name: "BDF, position tolerance 1e-7 m",
         integrator: Integrator::Bdf,
         atol_position_m: Some(1e-7),
+        rtol: None,
     },
     Fallback {
         name: "Tsit45",
         integrator: Integrator::Tsit45,
         atol_position_m: None,
+        rtol: None,
+    },
+    Fallback {
+        name: "Tsit45, rtol 1e-6, position tolerance 1e-7 m",
+        integrator: Integrator::Tsit45,
+        atol_position_m: Some(1e-7),
+        rtol: Some(1e-6),
     },
 ];
 
