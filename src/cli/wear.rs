@@ -86,8 +86,9 @@ pub struct Settings {
     /// Gaussian smoothing of the depth before removal, σ (mm; 0 = none) [default 1].
     #[arg(long)]
     pub smoothing_mm: Option<f64>,
-    /// Go on past the reprofiling limits (EN 15313: Sh > 36, Sd < 22, qR < 6.5 mm) instead of
-    /// ending the run at the first update that takes a wheel past one.
+    /// Go on past the reprofiling limits (EN 15313: Sh > 36, Sd < 22, qR < 6.5 mm; a wear
+    /// depth over 5 mm, a hollow tread) instead of ending the run at the first update that
+    /// takes a wheel past one.
     #[arg(long)]
     #[serde(default)]
     pub past_limits: bool,

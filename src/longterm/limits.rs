@@ -4,11 +4,13 @@
 //!
 //! Limits for standard-gauge freight wheels of diameter D > 840 mm (EN 15313:2016, table of
 //! in-service geometric limits, the values UIC 510-2 also gives): Sh ≤ 36 mm, Sd ≥ 22 mm,
-//! qR ≥ 6.5 mm. The run itself goes on to the requested distance (the comparison of methods
-//! needs every run at the same distance); the limit is reported so that wear beyond it is read
-//! as what it is — a profile no vehicle would still run on.
+//! qR ≥ 6.5 mm. These three miss a hollow tread, which leaves Sh, Sd and qR nearly as new when
+//! the hollow is away from the measuring circle (a closed loop over 130 000 km reached a 6.4 mm
+//! hollow at Sh 29.9 mm); the AAR condemns a tread worn hollow by 3/16 in (4.8 mm), so a wear
+//! depth of more than 5 mm anywhere on the profile counts as a limit too. A wear run ends at the
+//! first update past a limit unless told to go on (`past_limits`).
 
-use super::state::EvolutionRow;
+use super::state::{EvolutionRow, WheelRow};
 
 /// Largest flange height in service (mm).
 pub const SH_MAX_MM: f64 = 36.0;
@@ -16,6 +18,8 @@ pub const SH_MAX_MM: f64 = 36.0;
 pub const SD_MIN_MM: f64 = 22.0;
 /// Smallest qR in service (mm).
 pub const QR_MIN_MM: f64 = 6.5;
+/// Largest wear depth anywhere on the profile (mm): a hollow tread past the AAR's 3/16 in.
+pub const DEPTH_MAX_MM: f64 = 5.0;
 
 /// The first time one wheel's gauge parameters leave the limits.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,7 +30,19 @@ pub struct LimitReached {
     pub what: String,
 }
 
-/// Which limit the parameters (mm) break, if any (the first in the order Sh, Sd, qR).
+/// Which limit the wheel breaks, if any (the first in the order Sh, Sd, qR, depth).
+pub fn broken_by(x: &WheelRow) -> Option<String> {
+    broken(x.sh_mm, x.sd_mm, x.qr_mm).or_else(|| {
+        (x.max_depth_m * 1e3 > DEPTH_MAX_MM).then(|| {
+            format!(
+                "wear depth {:.2} mm > {DEPTH_MAX_MM} mm",
+                x.max_depth_m * 1e3
+            )
+        })
+    })
+}
+
+/// Which gauge limit the parameters (mm) break, if any (the first in the order Sh, Sd, qR).
 pub fn broken(sh_mm: f64, sd_mm: f64, qr_mm: f64) -> Option<String> {
     if sh_mm > SH_MAX_MM {
         Some(format!("Sh = {sh_mm:.2} mm > {SH_MAX_MM} mm"))
@@ -44,7 +60,7 @@ pub fn broken(sh_mm: f64, sd_mm: f64, qr_mm: f64) -> Option<String> {
 pub fn first_reached(rows: &[EvolutionRow], w: usize, side: usize) -> Option<LimitReached> {
     rows.iter().find_map(|r| {
         let x = r.wheels.get(w)?[side];
-        broken(x.sh_mm, x.sd_mm, x.qr_mm).map(|what| LimitReached {
+        broken_by(&x).map(|what| LimitReached {
             distance_km: r.distance_m * 1e-3,
             what,
         })
@@ -54,7 +70,6 @@ pub fn first_reached(rows: &[EvolutionRow], w: usize, side: usize) -> Option<Lim
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::longterm::state::WheelRow;
 
     fn row(km: f64, sh: f64, sd: f64, qr: f64) -> EvolutionRow {
         let x = WheelRow {
@@ -106,6 +121,10 @@ mod tests {
         assert!(first_reached(&steep, 0, 0).unwrap().what.starts_with("qR"));
         let nan = vec![row(5.0, f64::NAN, f64::NAN, f64::NAN)];
         assert_eq!(first_reached(&nan, 0, 0), None);
+        let mut hollow = row(9.0, 29.9, 33.0, 11.0);
+        hollow.wheels[0][1].max_depth_m = 5.1e-3;
+        let hit = first_reached(&[hollow], 0, 1).unwrap();
+        assert!(hit.what.starts_with("wear depth 5.10"), "{}", hit.what);
     }
 
     /// A run ends at the update that takes a wheel past a limit (well before its distance),

@@ -141,8 +141,7 @@ impl RunState {
         let r = self.evolution.last()?;
         r.wheels.iter().enumerate().find_map(|(w, pair)| {
             pair.iter().enumerate().find_map(|(side, x)| {
-                super::limits::broken(x.sh_mm, x.sd_mm, x.qr_mm)
-                    .map(|what| (super::error::wheel_label(w, side), what))
+                super::limits::broken_by(x).map(|what| (super::error::wheel_label(w, side), what))
             })
         })
     }
