@@ -171,6 +171,10 @@ pub fn write_study_report(
                 num(r.number("/worn_area_mm2/left")),
                 num(r.number("/worn_area_mm2/right")),
                 num(r.number("/wall_s")),
+                // Runs can end early at a reprofiling limit: the Error% then compares different
+                // distances, which these two columns show.
+                num(r.number("/distance_km")),
+                num(reference.and_then(|rf| rf.number("/distance_km"))),
             ]);
             members_json.push(json!({
                 "label": m.label,
@@ -235,6 +239,8 @@ pub fn write_study_report(
                     "worn_area_1L_mm2",
                     "worn_area_1R_mm2",
                     "wall_s",
+                    "distance_km",
+                    "reference_distance_km",
                 ],
                 rows,
             )?;
