@@ -17,44 +17,19 @@
 //! the closed loop guards against by rejecting a lap whose spin leaves free rolling by more
 //! than 10 % (the fallbacks then run it; see `MAX_SPIN_SLIP` in `longterm/run.rs`).
 
-use std::path::Path;
+mod common;
+
+use common::worn_120_scenario;
 use wheelwear::dynamics::scenario::Scenario;
 use wheelwear::dynamics::simulate::Integrator;
 use wheelwear::dynamics::{RunOptions, TimeHistory, simulate};
-use wheelwear::geometry::TableOptions;
 use wheelwear::longterm::{LoadedPoint, LongtermOptions, Method, PointWear, Step, WearRun};
-use wheelwear::track::{Irregularity, IrregularityOptions, Track};
-use wheelwear::vehicle::load_vehicle;
 use wheelwear::wear::{DEFAULT_GRID_DY_M, WearAccumulator, WearLaw};
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
 
 /// The reference line at 1:20 (ERRI irregularities) with the suspended wheelset on the
 /// profiles of the checkpoint before the spike lap.
 fn scenario() -> Scenario {
-    let data = |side: &str| {
-        root()
-            .join(format!("tests/data/cl_spike_83km_{side}.csv"))
-            .to_string_lossy()
-            .into_owned()
-    };
-    let sets = vec![
-        format!("wheelset.wheel_profile_left={}", data("left")),
-        format!("wheelset.wheel_profile_right={}", data("right")),
-    ];
-    let model = load_vehicle(&root().join("vehicles/wheelset.toml"), &sets).unwrap();
-    let text = std::fs::read_to_string(root().join("tracks/reference-line.toml"))
-        .unwrap()
-        .replace("rail_inclination = \"1:40\"", "rail_inclination = \"1:20\"");
-    let track = Track::from_toml_str(&text, &root().join("tracks")).unwrap();
-    let irr = Irregularity::from_csv(
-        track.irregularity_path().unwrap(),
-        &IrregularityOptions::default(),
-    )
-    .unwrap();
-    Scenario::new(model, track, Some(irr), TableOptions::default()).unwrap()
+    worn_120_scenario("cl_spike_83km", true)
 }
 
 fn lap(sc: &Scenario, integrator: Integrator) -> TimeHistory {

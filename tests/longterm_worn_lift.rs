@@ -13,43 +13,17 @@
 //! 58 kN, so the lift is not physical; the closed loop now runs such a lap again with the
 //! position tolerance at 0.1 µm (then Tsit45), see `longterm::run`.
 
-use std::path::Path;
+mod common;
+
+use common::worn_120_scenario;
 use wheelwear::dynamics::scenario::Scenario;
 use wheelwear::dynamics::{RunOptions, simulate};
-use wheelwear::geometry::TableOptions;
 use wheelwear::longterm::{LongtermOptions, Method, Step, WearRun};
-use wheelwear::track::{Irregularity, IrregularityOptions, Track};
-use wheelwear::vehicle::{GRAVITY_M_S2, load_vehicle};
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use wheelwear::vehicle::GRAVITY_M_S2;
 
 /// The reference line at 1:20 with the suspended wheelset on the worn profiles `stem`.
 fn scenario(stem: &str, irregularities: bool) -> Scenario {
-    let data = |side: &str| {
-        root()
-            .join(format!("tests/data/{stem}_{side}.csv"))
-            .to_string_lossy()
-            .into_owned()
-    };
-    let sets = vec![
-        format!("wheelset.wheel_profile_left={}", data("left")),
-        format!("wheelset.wheel_profile_right={}", data("right")),
-    ];
-    let model = load_vehicle(&root().join("vehicles/wheelset.toml"), &sets).unwrap();
-    let text = std::fs::read_to_string(root().join("tracks/reference-line.toml"))
-        .unwrap()
-        .replace("rail_inclination = \"1:40\"", "rail_inclination = \"1:20\"");
-    let track = Track::from_toml_str(&text, &root().join("tracks")).unwrap();
-    let irr = irregularities.then(|| {
-        Irregularity::from_csv(
-            track.irregularity_path().unwrap(),
-            &IrregularityOptions::default(),
-        )
-        .unwrap()
-    });
-    Scenario::new(model, track, irr, TableOptions::default()).unwrap()
+    worn_120_scenario(stem, irregularities)
 }
 
 /// One closed-loop iteration on the profiles of each failed run completes (before the fallback

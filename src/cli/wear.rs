@@ -448,9 +448,7 @@ pub fn run(a: WearArgs) -> anyhow::Result<()> {
                 last.wheels[0][1].max_depth_m * 1e3,
                 out.display()
             );
-            if st.laps_left() > 1e-9
-                && let Some((wheel, what)) = st.limit_stop()
-            {
+            if let Some((wheel, what)) = st.stopped_at_limit() {
                 println!(
                     "ended at a reprofiling limit: wheel {wheel} {what} at {:.1} km                      (--past-limits goes on)",
                     st.distance_m() * 1e-3

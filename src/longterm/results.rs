@@ -63,6 +63,8 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
     let sc = run.scenario();
     let nw = sc.wheels.len();
     let mut per_wheel = Vec::new();
+    // (wheel, the first update past a limit) of every wheel that passed one.
+    let mut limits = Vec::new();
     for w in 0..nw {
         for side in 0..2 {
             let cur = if side == 0 {
@@ -89,6 +91,7 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
                 run.initial_profiles()[w][side].to_csv().as_bytes(),
             )
             .map_err(io)?;
+            let limit = super::limits::first_reached(&st.evolution, w, side);
             let g0 = run.initial_profiles()[w][side].wheel_gauge();
             let g = cur.wheel_gauge();
             per_wheel.push(json!({
@@ -102,9 +105,13 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
                 "flange_height_mm_final": g.as_ref().map(|g| g.flange_height_mm).ok(),
                 "qr_mm_final": g.as_ref().map(|g| g.qr_mm).ok(),
                 // The first update past a reprofiling limit (EN 15313), or null.
-                "reprofiling_limit": super::limits::first_reached(&st.evolution, w, side)
+                "reprofiling_limit": limit
+                    .as_ref()
                     .map(|l| json!({"distance_km": l.distance_km, "what": l.what})),
             }));
+            if let Some(l) = limit {
+                limits.push((wheel_label(w, side), l));
+            }
         }
     }
     let hdr = evolution_header(nw);
@@ -169,16 +176,12 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
             "final": last.map(|r| r.conicity_3mm.clone()),
         },
         // The run ended at a reprofiling limit before its distance (see `limits`).
-        "stopped_at_reprofiling_limit": st.laps_left() > 1e-9 && st.limit_stop().is_some(),
+        "stopped_at_reprofiling_limit": st.stopped_at_limit().is_some(),
         // The earliest wheel past a reprofiling limit (see `limits`), or null.
-        "reprofiling_limit": per_wheel
+        "reprofiling_limit": limits
             .iter()
-            .filter_map(|p| {
-                let l = p.get("reprofiling_limit")?;
-                Some((l.get("distance_km")?.as_f64()?, p.get("wheel")?, l.get("what")?))
-            })
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(km, wheel, what)| json!({"distance_km": km, "wheel": wheel, "what": what})),
+            .min_by(|a, b| a.1.distance_km.total_cmp(&b.1.distance_km))
+            .map(|(wheel, l)| json!({"distance_km": l.distance_km, "wheel": wheel, "what": l.what})),
         "per_wheel": per_wheel,
     });
     // Laps the default dynamics could not run (closed loop; see `run::FALLBACKS`).

@@ -485,60 +485,47 @@ impl WearRun {
         Ok(accs)
     }
 
-    /// Methods I–IV: each class on the current contact tables, weighted by its count.
-    #[allow(clippy::needless_range_loop)] // side indexes accumulators, profiles and wheels alike
+    /// Methods I–IV: each class on the current profiles, weighted by its count.
     fn accumulate_classes(&mut self) -> Result<Vec<[WearAccumulator; 2]>, LongtermError> {
         let mut accs = self.accumulators()?;
-        let n: usize = self
-            .classes
+        // Taken out of `self` while `add` borrows it mutably.
+        let classes = std::mem::take(&mut self.classes);
+        let result = self.add_classes(&classes, &mut accs);
+        self.classes = classes;
+        result.map(|_| accs)
+    }
+
+    /// The wear of every class of every wheelset into `accs`. Each class's contact is found
+    /// directly at its Y, warm-started from the centre table's row nearest to it (the sweep's
+    /// solution there, or its end row).
+    #[allow(clippy::needless_range_loop)] // side indexes accumulators, profiles and wheels alike
+    fn add_classes(
+        &mut self,
+        classes: &[Vec<ClassState>],
+        accs: &mut [[WearAccumulator; 2]],
+    ) -> Result<(), LongtermError> {
+        let n: usize = classes
             .first()
             .map_or(0, |c| c.iter().map(|c| c.count).sum());
         let d = self.state.lap_m / n.max(1) as f64;
-        let classes = std::mem::take(&mut self.classes);
-        let mut result = Ok(());
-        'outer: for (w, cs) in classes.iter().enumerate() {
-            let profiles = [self.profile(w, 0).clone(), self.profile(w, 1).clone()];
-            let mut search = match self.contact_search(w, &profiles) {
-                Ok(s) => s,
-                Err(e) => {
-                    result = Err(e);
-                    break;
-                }
-            };
-            // Each class's contact found directly at its Y, warm-started from the centre
-            // table's row nearest to it (the sweep's solution there, or its end row).
+        for (w, cs) in classes.iter().enumerate() {
+            let mut search = self.contact_search(w, &self.sc.wheels[w])?;
             for c in cs {
                 let guess = self.sc.tables[w].lookup(c.y_rel_m);
-                let sol = match search.solve(c.y_rel_m, 0.0, Some((guess.z_m, guess.roll_rad))) {
-                    Ok(sol) => sol,
-                    Err(e) => {
-                        result = Err(self.wheel_err(
-                            w,
-                            0,
-                            format!(
-                                "contact search at the class Y = {:.3} mm: {e}",
-                                c.y_rel_m * 1e3
-                            ),
-                        ));
-                        break 'outer;
-                    }
-                };
+                let at = format!("class at Y = {:.3} mm", c.y_rel_m * 1e3);
+                let sol = search
+                    .solve(c.y_rel_m, 0.0, Some((guess.z_m, guess.roll_rad)))
+                    .map_err(|e| {
+                        self.wheel_err(w, 0, format!("contact search at the {at}: {e}"))
+                    })?;
                 for side in 0..2 {
                     let wc = sol.wheel(if side == 0 { Side::Left } else { Side::Right });
-                    let cands = match from_search(wc, &self.pw.material) {
-                        Ok(c) => c,
-                        Err(e) => {
-                            result = Err(self.wheel_err(w, side, e));
-                            break 'outer;
-                        }
-                    };
+                    let cands = from_search(wc, &self.pw.material)
+                        .map_err(|e| self.wheel_err(w, side, e))?;
                     let pts = loaded_points(side, &cands, c.wheel_load_n[side], &c.motion, sol.y_m);
                     for p in pts.iter().flatten() {
-                        let at = c.y_rel_m;
-                        if let Err(e) =
-                            self.add(&mut accs[w][side], w, side, p, d * c.count as f64, 0.0)
-                        {
-                            result = Err(match e {
+                        self.add(&mut accs[w][side], w, side, p, d * c.count as f64, 0.0)
+                            .map_err(|e| match e {
                                 LongtermError::Wheel {
                                     iteration,
                                     distance_km,
@@ -548,18 +535,15 @@ impl WearRun {
                                     iteration,
                                     distance_km,
                                     wheel,
-                                    what: format!("class at Y = {:.3} mm: {what}", at * 1e3),
+                                    what: format!("{at}: {what}"),
                                 },
                                 other => other,
-                            });
-                            break 'outer;
-                        }
+                            })?;
                     }
                 }
             }
         }
-        self.classes = classes;
-        result.map(|_| accs)
+        Ok(())
     }
 
     fn multiplier(&self, accs: &[[WearAccumulator; 2]]) -> Result<f64, LongtermError> {
@@ -746,16 +730,29 @@ impl WearRun {
         self.finish_update(new, frac, &steps, start)
     }
 
-    /// A direct contact search of wheelset `w` with profiles `p` (left, right), with the
-    /// options of the geometry tables.
-    fn contact_search(&self, w: usize, p: &[Profile; 2]) -> Result<ContactSearch, LongtermError> {
+    /// A direct contact search of wheelset `w` on the profiles `wp`, with the options of the
+    /// geometry tables.
+    fn contact_search(
+        &self,
+        w: usize,
+        wp: &WheelsetProfiles,
+    ) -> Result<ContactSearch, LongtermError> {
         let mut opts = self.sc.table_options.search;
         opts.second_point_tol_m = self.sc.table_options.second_point_tol_m;
+        ContactSearch::new(wp, &self.sc.rails, &opts)
+            .map_err(|e| self.wheel_err(w, 0, format!("contact search setup: {e}")))
+    }
+
+    /// [`Self::contact_search`] of wheelset `w` with the profiles `p` (left, right).
+    fn contact_search_with(
+        &self,
+        w: usize,
+        p: &[Profile; 2],
+    ) -> Result<ContactSearch, LongtermError> {
         let wp = self.sc.wheels[w]
             .with_profiles(p[0].clone(), p[1].clone())
             .map_err(|e| LongtermError::Invalid(e.to_string()))?;
-        ContactSearch::new(&wp, &self.sc.rails, &opts)
-            .map_err(|e| self.wheel_err(w, 0, format!("contact search setup: {e}")))
+        self.contact_search(w, &wp)
     }
 
     #[allow(clippy::needless_range_loop)] // side indexes accumulators, profiles and wheels alike
@@ -773,7 +770,7 @@ impl WearRun {
             .map(|w| [self.profile(w, 0).clone(), self.profile(w, 1).clone()])
             .collect();
         let mut searches = (0..nw)
-            .map(|w| self.contact_search(w, &profiles[w]))
+            .map(|w| self.contact_search_with(w, &profiles[w]))
             .collect::<Result<Vec<_>, _>>()?;
         let mut warm: Vec<Option<(f64, f64)>> = vec![None; nw];
         let dy = self.state.options.grid_dy_m;
@@ -812,7 +809,7 @@ impl WearRun {
                     }
                 }
                 if changed {
-                    searches[w] = self.contact_search(w, &profiles[w])?;
+                    searches[w] = self.contact_search_with(w, &profiles[w])?;
                 }
             }
             if k % 64 == 0 {

@@ -135,6 +135,13 @@ impl RunState {
         self.laps_left() <= 1e-9 || (!self.options.past_limits && self.limit_stop().is_some())
     }
 
+    /// [`Self::limit_stop`] of a run that ended there, before its distance.
+    pub fn stopped_at_limit(&self) -> Option<(String, String)> {
+        (self.laps_left() > 1e-9)
+            .then(|| self.limit_stop())
+            .flatten()
+    }
+
     /// The wheel (label) and limit of the last update if it is past a reprofiling limit
     /// (`limits`), the first such wheel.
     pub fn limit_stop(&self) -> Option<(String, String)> {

@@ -102,6 +102,8 @@ impl SideGeom {
             );
             let iv = self.intervals[j];
             let mut convex_known = false;
+            // Whether [a, b] is still the whole scan interval (its wheel ranges precomputed).
+            let mut whole = true;
             if ha.is_finite() && hb.is_finite() {
                 let du = c + iv.w1_abs * an;
                 let quick =
@@ -122,6 +124,7 @@ impl SideGeom {
                 let Some((e, he)) = self.rail_end(ys, n_s, c, a, b, ha.is_finite()) else {
                     continue;
                 };
+                whole = false;
                 if ha.is_finite() {
                     (b, hb) = (e, he);
                 } else {
@@ -132,7 +135,6 @@ impl SideGeom {
             }
             // The wheel's ranges on the whole scan interval are precomputed; a part of it (the
             // rail ends inside) gets its own.
-            let whole = a == self.scan_y0 + j as f64 * s && b == self.scan_y0 + (j + 1) as f64 * s;
             let wheel = if whole {
                 iv.ranges
             } else {
