@@ -2,7 +2,8 @@
 //! wheelset and of the Y25 wagon in a curve, a suspended-wheelset run over 200 m, and the
 //! issue's speed case: the suspended wheelset over the whole reference line at 40 m/s with the
 //! track's irregularities (default integrator; 33.85 s simulated, so 500× real time is 67.7 ms),
-//! and issue 8's: the Y25 wagon over the same lap at 40 m/s (50× real time is 677 ms).
+//! and issue 8's: the Y25 wagon over the same lap at 40 m/s (50× real time is 677 ms), with
+//! the Y25's Newton-matrix factorisation and solve, sparse (ours) and dense (nalgebra).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::Path;
@@ -36,6 +37,7 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    newton_lu(&mut g);
     let sc = scenario("wheelset.toml");
     g.bench_function("wheelset 200 m at 40 m/s", |b| {
         b.iter(|| {
@@ -102,6 +104,55 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+}
+
+/// Factorising and solving the Y25's Newton matrix I − cJ (c = 1e-3, the Jacobian by
+/// columns in the R588 curve): the sparse LU the BDF uses for multibody vehicles against
+/// nalgebra's dense LU.
+fn newton_lu(g: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>) {
+    use nalgebra::{DMatrix, DVector};
+    use wheelwear::dynamics::fd_jacobian::{FdJacobian, Structure};
+    use wheelwear::dynamics::newton_lu::NewtonLu;
+    let sc = scenario("y25.toml");
+    let sys = sc.system(40.0, 950.0).expect("system");
+    let x = sys.initial_state(0.003);
+    let n = x.len();
+    let typical: Vec<f64> = (0..n)
+        .map(|i| if i < sys.layout.nq { 1e-2 } else { 1.0 })
+        .collect();
+    let fd = FdJacobian::new(typical, Some(Structure::of(sys.model, &sys.layout)));
+    let mut jac = vec![0.0; n * n];
+    let mut e = vec![0.0; n];
+    for j in 0..n {
+        e[j] = 1.0;
+        fd.borrow_mut()
+            .product(&sys, &x, 0.0, &e, &mut jac[j * n..(j + 1) * n]);
+        e[j] = 0.0;
+    }
+    let a = DMatrix::<f64>::identity(n, n) - DMatrix::from_column_slice(n, n, &jac) * 1e-3;
+    let b = DVector::from_fn(n, |i, _| (i as f64).sin());
+    let mut lu = NewtonLu::with_size(n);
+    lu.factor_slice(a.as_slice());
+    g.bench_function("newton lu factor y25 sparse", |bch| {
+        bch.iter(|| lu.factor_slice(std::hint::black_box(a.as_slice())))
+    });
+    let mut y = b.clone();
+    g.bench_function("newton lu solve y25 sparse", |bch| {
+        bch.iter(|| {
+            y.copy_from(&b);
+            lu.solve_slice(y.as_mut_slice()).expect("solve")
+        })
+    });
+    g.bench_function("newton lu factor y25 dense (nalgebra)", |bch| {
+        bch.iter(|| std::hint::black_box(a.clone()).lu())
+    });
+    let dense = a.clone().lu();
+    g.bench_function("newton lu solve y25 dense (nalgebra)", |bch| {
+        bch.iter(|| {
+            y.copy_from(&b);
+            dense.solve_mut(&mut y)
+        })
+    });
 }
 
 criterion_group!(benches, bench);

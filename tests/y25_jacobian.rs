@@ -92,3 +92,35 @@ fn suspended_wheelset_jacobian_is_bitwise_unchanged() {
     assert_eq!(groups, n);
     assert_eq!(a, b);
 }
+
+/// The Y25's Newton matrix I − cJ, at step coefficients from the smallest to the largest the
+/// BDF takes (c = h·β, h 0.05–5 ms), factorised by the sparse LU: static pivots pass the
+/// threshold test (no dense fallback), the factors keep fewer than a quarter of the n² entries
+/// (the topology's sparsity survives the fill; dense would be n²), and the solution is the
+/// dense LU's to 1e-10 relative (the matrix is well conditioned at these c; the two LUs round
+/// differently, nothing else).
+#[test]
+fn y25_newton_matrix_factorises_sparsely_and_solves_as_dense_lu() {
+    use nalgebra::{DMatrix, DVector};
+    use wheelwear::dynamics::newton_lu::NewtonLu;
+    let (jac, _, n, _) = jacobians("y25.toml");
+    let j = DMatrix::from_column_slice(n, n, &jac);
+    let mut lu = NewtonLu::with_size(n);
+    for c in [5e-5, 5e-4, 5e-3] {
+        let a = DMatrix::<f64>::identity(n, n) - j.clone() * c;
+        lu.factor_slice(a.as_slice());
+        assert_eq!(lu.counters.pivoting_fallbacks, 0, "c = {c}");
+        assert!(
+            lu.factor_nonzeros() < n * n / 4,
+            "c = {c}: {} nonzeros in L + U of {}",
+            lu.factor_nonzeros(),
+            n * n
+        );
+        let b = DVector::from_fn(n, |i, _| ((i * 31 % 17) as f64 - 8.0) / 8.0);
+        let mut x = b.clone();
+        lu.solve_slice(x.as_mut_slice()).unwrap();
+        let dense = a.clone().lu().solve(&b).unwrap();
+        let err = (&x - &dense).norm() / dense.norm();
+        assert!(err < 1e-10, "c = {c}: relative difference {err}");
+    }
+}

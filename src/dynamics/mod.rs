@@ -8,6 +8,7 @@ pub mod fd_jacobian;
 pub mod history;
 pub mod kinematics;
 pub mod lenoir;
+pub mod newton_lu;
 pub mod scenario;
 pub mod simulate;
 pub mod stability;

@@ -7,6 +7,7 @@
 use super::fd_jacobian::{FdJacobian, Structure};
 use super::history::{Sample, TimeHistory, sample_from};
 use super::kinematics::Wheel;
+use super::newton_lu::NewtonLu;
 use super::system::{Counters, RhsFailure, System};
 use super::wheel_rail::ContactFailure;
 use diffsol::{NalgebraLU, NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason, Vector};
@@ -365,9 +366,15 @@ pub fn simulate(
             }
         };
     }
+    let multibody = sys.model.bodies.len() > 1;
     let outcome = match opts.integrator {
         Integrator::Tsit45 => run_with!(problem.tsit45()),
+        // A vehicle of several bodies has a Newton matrix sparse by its topology: the sparse LU
+        // (newton_lu.rs) factorises the Y25's in ≈ 1/10 of a dense LU's time. A single body's
+        // matrix (the suspended wheelset: 5 states) is dense and stays with the dense LU.
+        Integrator::Bdf if multibody => run_with!(problem.bdf::<NewtonLu>()),
         Integrator::Bdf => run_with!(problem.bdf::<NalgebraLU<f64>>()),
+        Integrator::Esdirk34 if multibody => run_with!(problem.esdirk34::<NewtonLu>()),
         Integrator::Esdirk34 => run_with!(problem.esdirk34::<NalgebraLU<f64>>()),
     };
     let jacobians = fd.borrow().jacobians;

@@ -1,0 +1,523 @@
+//! Sparse LU of the Newton matrix A = I − c·J of the vehicle's first-order equations.
+//!
+//! BDF and ESDIRK solve A δ = r at every Newton iteration and factorise A whenever the step or
+//! the Jacobian changes. For a multibody vehicle most of J is zero by topology: a position row
+//! is the identity on its velocity (q̇ = v), a friction state reaches only its element's two
+//! bodies, a body only the bodies it is connected to. For the Y25 wagon (76 states, ≈ 670
+//! nonzeros) a dense LU spends almost all of its 2n³/3 flops on zeros; it was 28 % of the run.
+//!
+//! This solver factorises P A Q = L U (Duff, Erisman & Reid, *Direct Methods for Sparse
+//! Matrices*, 2nd ed. 2017, ch. 7–10):
+//! - **Q, the elimination order**, is chosen symbolically by Markowitz's criterion on the
+//!   diagonal: at each step the diagonal entry whose row count r and column count c in the
+//!   active submatrix minimise (r − 1)(c − 1), the fill of each elimination added to the
+//!   pattern. It is computed from the exact nonzeros of A and recomputed only when A shows a
+//!   nonzero outside the pattern it was made for (the pattern is the union of all seen).
+//! - **The numeric factorisation follows the symbolic one** (P = Q, static pivots) through
+//!   precomputed entry lists, as long as every pivot passes a threshold test with τ = 0.1: it
+//!   dominates its column (|l| ≤ 1/τ) *or* its row (|u/pivot| ≤ 1/τ). Either bound limits the
+//!   growth of an entry per step to (1 + 1/τ) times an existing one. The row test is what
+//!   keeps the position pivots (row [1 … −c], column c·∂v̇/∂q ≫ 1 at stiff contact) on the
+//!   diagonal, where eliminating them is the classical reduction to M + cD + c²K.
+//! - **If a pivot fails the test**, the matrix is refactorised densely with threshold partial
+//!   pivoting (row swaps) that skips exact zeros — the same arithmetic on the nonzeros as dense
+//!   Gaussian elimination with those pivots.
+//!
+//! Storage is allocated in `set_sparsity` and when the pattern grows; a factorisation on a
+//! known pattern and every solve allocate nothing.
+
+use diffsol::{Context, LaError, LaLinearOp, Matrix, MatrixCommon, NalgebraMat, Vector};
+use diffsol_la::error::LinearSolverError;
+use std::cell::RefCell;
+
+/// Threshold of the pivot test (see the module doc).
+const PIVOT_THRESHOLD: f64 = 0.1;
+
+/// Column patterns of L and row patterns of U, in factor coordinates.
+#[derive(Default, Clone)]
+struct FactorPattern {
+    /// Rows i > k of L's column k: `l_row[l_start[k]..l_start[k + 1]]`.
+    l_start: Vec<usize>,
+    l_row: Vec<usize>,
+    /// Columns j > k of U's row k: `u_col[u_start[k]..u_start[k + 1]]`.
+    u_start: Vec<usize>,
+    u_col: Vec<usize>,
+}
+
+impl FactorPattern {
+    fn l(&self, k: usize) -> &[usize] {
+        &self.l_row[self.l_start[k]..self.l_start[k + 1]]
+    }
+    fn u(&self, k: usize) -> &[usize] {
+        &self.u_col[self.u_start[k]..self.u_start[k + 1]]
+    }
+}
+
+/// Counts of the solver's work, for tests and diagnostics.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub struct LuCounters {
+    /// Factorisations.
+    pub factorisations: usize,
+    /// Symbolic analyses (the pattern grew).
+    pub orderings: usize,
+    /// Factorisations that fell back to dense partial pivoting.
+    pub pivoting_fallbacks: usize,
+}
+
+/// Sparse LU for [`NalgebraMat`], a drop-in [`diffsol_la::LinearSolver`] for BDF and ESDIRK.
+#[derive(Default)]
+pub struct NewtonLu {
+    n: usize,
+    /// The matrix as diffsol writes it (dense, column-major).
+    a: Option<NalgebraMat<f64>>,
+    /// Row-major working matrix in factor coordinates, becoming L (below the diagonal) and U.
+    w: Vec<f64>,
+    /// Column j of the factors is column `order[j]` of A.
+    order: Vec<usize>,
+    /// Row i of the factors is row `rows[i]` of A.
+    rows: Vec<usize>,
+    /// Words per bitset row.
+    words: usize,
+    /// Pattern of A (row bitsets, A's coordinates; the diagonal always in), union of all seen.
+    pattern: Vec<u64>,
+    /// (index in w, index in A) of every pattern entry.
+    gather: Vec<(usize, usize)>,
+    /// Indices in w of the symbolic fill (zeroed before each factorisation).
+    fill: Vec<usize>,
+    /// The symbolic factors for the static pivots.
+    symbolic: FactorPattern,
+    /// The nonzeros of the last factorisation, packed for the solves: L by columns and U by
+    /// rows, as (index, value), starting at `l_start[k]`/`u_start[k]`; U's diagonal apart.
+    l_start: Vec<usize>,
+    l: Vec<(usize, f64)>,
+    u_start: Vec<usize>,
+    u: Vec<(usize, f64)>,
+    diag: Vec<f64>,
+    /// Solve scratch (the permuted right-hand side).
+    y: RefCell<Vec<f64>>,
+    /// Whether the last factorisation found a nonzero finite pivot in every column.
+    factored: bool,
+    /// Work counts.
+    pub counters: LuCounters,
+}
+
+impl NewtonLu {
+    /// A solver for n × n matrices (outside diffsol: tests and benches).
+    pub fn with_size(n: usize) -> Self {
+        let mut lu = Self::default();
+        lu.init(n, NalgebraMat::zeros(n, n, Default::default()));
+        lu
+    }
+
+    fn init(&mut self, n: usize, a: NalgebraMat<f64>) {
+        let words = n.div_ceil(64);
+        self.n = n;
+        self.a = Some(a);
+        self.w = vec![0.0; n * n];
+        self.order = (0..n).collect();
+        self.rows = (0..n).collect();
+        self.words = words;
+        self.pattern = vec![0; n * words];
+        self.gather.clear();
+        self.fill.clear();
+        self.symbolic = FactorPattern::default();
+        self.l_start = vec![0; n + 1];
+        self.u_start = vec![0; n + 1];
+        self.l = Vec::with_capacity(n * n);
+        self.u = Vec::with_capacity(n * n);
+        self.diag = vec![0.0; n];
+        self.y = RefCell::new(vec![0.0; n]);
+        self.factored = false;
+        self.counters = LuCounters::default();
+    }
+
+    /// Nonzeros of L and U (without U's diagonal) of the last factorisation.
+    pub fn factor_nonzeros(&self) -> usize {
+        self.l.len() + self.u.len()
+    }
+
+    /// Factorises the n × n column-major matrix `a`.
+    pub fn factor_slice(&mut self, a: &[f64]) {
+        let n = self.n;
+        assert_eq!(a.len(), n * n, "matrix is not {n} × {n}");
+        self.counters.factorisations += 1;
+        let nonzeros = a.iter().filter(|v| **v != 0.0).count();
+        if self.symbolic.l_start.is_empty() || self.gather_into_w(a) != nonzeros {
+            self.add_to_pattern(a);
+            self.analyse();
+            self.gather_into_w(a);
+        }
+        self.rows.copy_from_slice(&self.order);
+        self.factored = self.eliminate_static();
+        if self.factored {
+            let sym = std::mem::take(&mut self.symbolic);
+            self.pack(|k| sym.l(k), |k| sym.u(k));
+            self.symbolic = sym;
+        } else {
+            self.counters.pivoting_fallbacks += 1;
+            self.factored = self.eliminate_pivoting(a);
+            if self.factored {
+                let all: Vec<usize> = (0..self.n).collect();
+                self.pack(|k| &all[k + 1..], |k| &all[k + 1..]);
+            }
+        }
+    }
+
+    /// Packs the nonzeros of the factors in w, visiting L's column k at rows `l_rows(k)` and
+    /// U's row k at columns `u_cols(k)`.
+    fn pack<'p>(
+        &mut self,
+        l_rows: impl Fn(usize) -> &'p [usize],
+        u_cols: impl Fn(usize) -> &'p [usize],
+    ) {
+        let (n, w) = (self.n, &self.w);
+        self.l.clear();
+        self.u.clear();
+        for k in 0..n {
+            self.l_start[k] = self.l.len();
+            self.u_start[k] = self.u.len();
+            for &i in l_rows(k) {
+                let v = w[i * n + k];
+                if v != 0.0 {
+                    self.l.push((i, v));
+                }
+            }
+            for &j in u_cols(k) {
+                let v = w[k * n + j];
+                if v != 0.0 {
+                    self.u.push((j, v));
+                }
+            }
+            self.diag[k] = w[k * n + k];
+        }
+        self.l_start[n] = self.l.len();
+        self.u_start[n] = self.u.len();
+    }
+
+    /// Writes A's pattern entries into w (and zeros into the fill); returns how many of them
+    /// are nonzero.
+    fn gather_into_w(&mut self, a: &[f64]) -> usize {
+        let mut nonzeros = 0;
+        for &(wi, ai) in &self.gather {
+            let v = a[ai];
+            nonzeros += usize::from(v != 0.0);
+            self.w[wi] = v;
+        }
+        for &wi in &self.fill {
+            self.w[wi] = 0.0;
+        }
+        nonzeros
+    }
+
+    fn bit(set: &[u64], i: usize) -> bool {
+        set[i / 64] >> (i % 64) & 1 == 1
+    }
+
+    /// Adds A's nonzeros (and the diagonal) to the pattern.
+    fn add_to_pattern(&mut self, a: &[f64]) {
+        let (n, words) = (self.n, self.words);
+        for c in 0..n {
+            for (r, &v) in a[c * n..(c + 1) * n].iter().enumerate() {
+                if v != 0.0 || r == c {
+                    self.pattern[r * words + c / 64] |= 1 << (c % 64);
+                }
+            }
+        }
+    }
+
+    /// Markowitz order, symbolic factors, gather and fill lists for the current pattern.
+    fn analyse(&mut self) {
+        self.counters.orderings += 1;
+        self.order = markowitz_order(self.n, self.words, &self.pattern);
+        let (n, words) = (self.n, self.words);
+        // Pattern in factor coordinates, then symbolic elimination.
+        let mut rows = vec![0u64; n * words];
+        for i in 0..n {
+            for j in 0..n {
+                if Self::bit(&self.pattern[self.order[i] * words..], self.order[j]) {
+                    rows[i * words + j / 64] |= 1 << (j % 64);
+                }
+            }
+        }
+        let original = rows.clone();
+        for k in 0..n {
+            let row_k: Vec<u64> = rows[k * words..(k + 1) * words].to_vec();
+            for i in k + 1..n {
+                if Self::bit(&rows[i * words..], k) {
+                    for (w, &rk) in rows[i * words..(i + 1) * words].iter_mut().zip(&row_k) {
+                        *w |= rk;
+                    }
+                }
+            }
+        }
+        let mut fp = FactorPattern::default();
+        self.gather.clear();
+        self.fill.clear();
+        for k in 0..n {
+            fp.l_start.push(fp.l_row.len());
+            fp.u_start.push(fp.u_col.len());
+            fp.l_row
+                .extend((k + 1..n).filter(|&i| Self::bit(&rows[i * words..], k)));
+            fp.u_col
+                .extend((k + 1..n).filter(|&j| Self::bit(&rows[k * words..], j)));
+            for j in 0..n {
+                if Self::bit(&original[k * words..], j) {
+                    self.gather
+                        .push((k * n + j, self.order[j] * n + self.order[k]));
+                } else if Self::bit(&rows[k * words..], j) {
+                    self.fill.push(k * n + j);
+                }
+            }
+        }
+        fp.l_start.push(fp.l_row.len());
+        fp.u_start.push(fp.u_col.len());
+        self.symbolic = fp;
+    }
+
+    /// Elimination with the symbolic pivots; false if a pivot fails the threshold test.
+    fn eliminate_static(&mut self) -> bool {
+        let n = self.n;
+        let (w, fp) = (&mut self.w, &self.symbolic);
+        for k in 0..n {
+            let pivot = w[k * n + k];
+            let size = pivot.abs();
+            if !(size > 0.0 && size.is_finite()) {
+                return false;
+            }
+            let dominates_column = fp
+                .l(k)
+                .iter()
+                .all(|&i| size >= PIVOT_THRESHOLD * w[i * n + k].abs());
+            if !dominates_column
+                && !fp
+                    .u(k)
+                    .iter()
+                    .all(|&j| size >= PIVOT_THRESHOLD * w[k * n + j].abs())
+            {
+                return false;
+            }
+            for &i in fp.l(k) {
+                let l = w[i * n + k] / pivot;
+                w[i * n + k] = l;
+                if l != 0.0 {
+                    for &j in fp.u(k) {
+                        w[i * n + j] -= l * w[k * n + j];
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// Dense elimination of A(order, order) with threshold partial pivoting (row swaps),
+    /// skipping exact zeros; false if a column has no nonzero finite pivot.
+    fn eliminate_pivoting(&mut self, a: &[f64]) -> bool {
+        let n = self.n;
+        let w = &mut self.w;
+        for (i, &r) in self.order.iter().enumerate() {
+            for (wij, &c) in w[i * n..(i + 1) * n].iter_mut().zip(&self.order) {
+                *wij = a[c * n + r];
+            }
+        }
+        let mut nz: Vec<usize> = Vec::with_capacity(n);
+        for k in 0..n {
+            let (mut big, mut at) = (0.0f64, k);
+            for i in k..n {
+                let v = w[i * n + k].abs();
+                if v > big {
+                    (big, at) = (v, i);
+                }
+            }
+            if !(big > 0.0 && big.is_finite()) {
+                return false;
+            }
+            let diag = w[k * n + k].abs();
+            let dominates_row = w[k * n + k + 1..(k + 1) * n]
+                .iter()
+                .all(|v| diag >= PIVOT_THRESHOLD * v.abs());
+            if diag < PIVOT_THRESHOLD * big && !dominates_row {
+                for j in 0..n {
+                    w.swap(k * n + j, at * n + j);
+                }
+                self.rows.swap(k, at);
+            }
+            let pivot = w[k * n + k];
+            nz.clear();
+            nz.extend((k + 1..n).filter(|&j| w[k * n + j] != 0.0));
+            let (head, tail) = w.split_at_mut((k + 1) * n);
+            let row_k = &head[k * n..];
+            for wi in tail.chunks_exact_mut(n) {
+                if wi[k] == 0.0 {
+                    continue;
+                }
+                let l = wi[k] / pivot;
+                wi[k] = l;
+                for &j in &nz {
+                    wi[j] -= l * row_k[j];
+                }
+            }
+        }
+        true
+    }
+
+    /// Solves A x = b in place: L U z = P b, x = Q z.
+    pub fn solve_slice(&self, b: &mut [f64]) -> Result<(), LaError> {
+        if !self.factored {
+            return Err(LinearSolverError::LuSolveFailed.into());
+        }
+        let n = self.n;
+        let mut y = self.y.borrow_mut();
+        for (yi, &r) in y.iter_mut().zip(&self.rows) {
+            *yi = b[r];
+        }
+        for k in 0..n {
+            let yk = y[k];
+            if yk != 0.0 {
+                for &(i, l) in &self.l[self.l_start[k]..self.l_start[k + 1]] {
+                    y[i] -= l * yk;
+                }
+            }
+        }
+        for k in (0..n).rev() {
+            let mut acc = y[k];
+            for &(j, u) in &self.u[self.u_start[k]..self.u_start[k + 1]] {
+                acc -= u * y[j];
+            }
+            y[k] = acc / self.diag[k];
+        }
+        for (&c, &yk) in self.order.iter().zip(y.iter()) {
+            b[c] = yk;
+        }
+        Ok(())
+    }
+
+    /// Solves Aᵀ x = b in place: Uᵀ Lᵀ (Pᵀx) = Qᵀ b.
+    pub fn solve_transpose_slice(&self, b: &mut [f64]) -> Result<(), LaError> {
+        if !self.factored {
+            return Err(LinearSolverError::LuSolveFailed.into());
+        }
+        let n = self.n;
+        let mut y = self.y.borrow_mut();
+        for (yk, &c) in y.iter_mut().zip(&self.order) {
+            *yk = b[c];
+        }
+        for k in 0..n {
+            y[k] /= self.diag[k];
+            let yk = y[k];
+            for &(j, u) in &self.u[self.u_start[k]..self.u_start[k + 1]] {
+                y[j] -= u * yk;
+            }
+        }
+        for k in (0..n).rev() {
+            let mut acc = y[k];
+            for &(i, l) in &self.l[self.l_start[k]..self.l_start[k + 1]] {
+                acc -= l * y[i];
+            }
+            y[k] = acc;
+        }
+        for (&r, &yk) in self.rows.iter().zip(y.iter()) {
+            b[r] = yk;
+        }
+        Ok(())
+    }
+}
+
+/// Symbolic Markowitz order on the diagonal of `pattern` (row bitsets), with fill.
+fn markowitz_order(n: usize, words: usize, pattern: &[u64]) -> Vec<usize> {
+    let bit = |set: &[u64], i: usize| set[i / 64] >> (i % 64) & 1 == 1;
+    let mut row = pattern.to_vec();
+    let mut col = vec![0u64; n * words];
+    for r in 0..n {
+        for c in 0..n {
+            if bit(&row[r * words..], c) {
+                col[c * words + r / 64] |= 1 << (r % 64);
+            }
+        }
+    }
+    let mut active = vec![!0u64; words];
+    if !n.is_multiple_of(64) {
+        active[words - 1] = (1u64 << (n % 64)) - 1;
+    }
+    let count = |set: &[u64], active: &[u64]| -> u64 {
+        set.iter()
+            .zip(active)
+            .map(|(s, a)| u64::from((s & a).count_ones()))
+            .sum()
+    };
+    let mut order = Vec::with_capacity(n);
+    for _ in 0..n {
+        let mut best = (u64::MAX, 0);
+        for k in (0..n).filter(|&k| bit(&active, k)) {
+            let r = count(&row[k * words..(k + 1) * words], &active);
+            let c = count(&col[k * words..(k + 1) * words], &active);
+            let cost = (r - 1) * (c - 1);
+            if cost < best.0 {
+                best = (cost, k);
+            }
+        }
+        let k = best.1;
+        order.push(k);
+        active[k / 64] &= !(1u64 << (k % 64));
+        // Fill: every row with an entry in column k gets row k's entries, and every column
+        // with an entry in row k gets column k's entries.
+        let row_k: Vec<u64> = row[k * words..(k + 1) * words].to_vec();
+        let col_k: Vec<u64> = col[k * words..(k + 1) * words].to_vec();
+        for i in (0..n).filter(|&i| i != k) {
+            if bit(&col_k, i) {
+                for (w, &rk) in row[i * words..(i + 1) * words].iter_mut().zip(&row_k) {
+                    *w |= rk;
+                }
+            }
+            if bit(&row_k, i) {
+                for (w, &ck) in col[i * words..(i + 1) * words].iter_mut().zip(&col_k) {
+                    *w |= ck;
+                }
+            }
+        }
+    }
+    order
+}
+
+type Ctx = diffsol::NalgebraContext;
+type Vec64 = diffsol::NalgebraVec<f64>;
+
+impl diffsol_la::LinearSolver<NalgebraMat<f64>> for NewtonLu {
+    fn set_sparsity<C: LaLinearOp<T = f64, V = Vec64, M = NalgebraMat<f64>, C = Ctx>>(
+        &mut self,
+        op: &C,
+    ) {
+        assert_eq!(
+            op.context().nbatch(),
+            1,
+            "NewtonLu solves one system at a time"
+        );
+        let n = op.nrows();
+        let a = NalgebraMat::new_from_sparsity(n, op.ncols(), op.sparsity(), *op.context());
+        self.init(n, a);
+    }
+
+    fn set_linearisation<C: LaLinearOp<T = f64, V = Vec64, M = NalgebraMat<f64>, C = Ctx>>(
+        &mut self,
+        op: &C,
+    ) {
+        let mut a = self
+            .a
+            .take()
+            .expect("NewtonLu: set_sparsity was not called");
+        op.matrix_inplace(&mut a);
+        self.factor_slice(a.inner().as_slice());
+        self.a = Some(a);
+    }
+
+    fn solve_in_place(&self, b: &mut Vec64) -> Result<(), LaError> {
+        self.solve_slice(b.inner_mut().as_mut_slice())
+    }
+
+    fn solve_transpose_in_place(&self, b: &mut Vec64) -> Result<(), LaError> {
+        self.solve_transpose_slice(b.inner_mut().as_mut_slice())
+    }
+}
+
+#[cfg(test)]
+#[path = "newton_lu_tests.rs"]
+mod tests;
