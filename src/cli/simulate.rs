@@ -115,6 +115,7 @@ pub fn write_outputs(
         "realtime_factor": r.simulated_s / sim_wall,
         "rhs_evaluations": r.counters.rhs_evaluations,
         "contact_patches": r.counters.contact_patches,
+        "contact_reuses": r.counters.contact_reuses,
         "steps": r.steps,
         "samples": r.history.samples.len(),
         "max_abs_y_mm": r.history.max_abs_y_m() * 1e3,

@@ -173,7 +173,7 @@ impl FdJacobian {
         if !(self.valid && self.t == t && self.x == x) {
             self.x.copy_from_slice(x);
             self.t = t;
-            sys.rhs(x, t, &mut self.f0);
+            sys.rhs_pinned(x, t, &mut self.f0);
             self.valid = true;
             self.jac_valid = false;
             self.jacobians += 1;

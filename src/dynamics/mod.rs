@@ -2,6 +2,7 @@
 //! [`crate::track::Track`], coupled online to the wheel–rail contact (geometry tables + Hertz +
 //! the selected tangential model), integrated with diffsol (BDF), recorded as a time history.
 
+pub mod contact_memo;
 pub mod contact_table;
 pub mod creep_table;
 pub mod fd_jacobian;

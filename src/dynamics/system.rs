@@ -13,6 +13,7 @@
 // Index loops over fixed-size coordinate arrays read clearer than zipped iterators here.
 #![allow(clippy::needless_range_loop)]
 
+use super::contact_memo::{ForceMemo, GeometryMemo, key};
 use super::contact_table::{ContactTable, DynSample};
 use super::kinematics::WheelsetMotion;
 use super::suspension::{MAX_FRICTION_STATES, element_load, friction_states};
@@ -111,6 +112,22 @@ pub struct Counters {
     pub rhs_evaluations: u64,
     /// Wheel–rail contact patches solved.
     pub contact_patches: u64,
+    /// Wheelset contact evaluations answered by the exact memo (`contact_memo`): arguments
+    /// bitwise equal to an evaluation already made, as for the wheelsets a Jacobian column
+    /// group does not reach.
+    pub contact_reuses: u64,
+}
+
+/// Per-wheelset contact geometry of one evaluation (stage 2), used in stage 4.
+struct WheelsetGeo {
+    /// The table sample at y_rel.
+    sol: DynSample,
+    /// Vertical and roll accelerations the irregularities impose (m/s², rad/s²).
+    zdd: f64,
+    rdd: f64,
+    /// Lateral velocity and displacement relative to the rails (m/s, m).
+    ydot_rel: f64,
+    y_rel: f64,
 }
 
 /// Per-wheelset detail of one evaluation, kept for recording.
@@ -187,9 +204,14 @@ pub struct System<'a> {
     /// Jacobian's perturbed evaluations of one step share t).
     at_t: RefCell<TrackAt>,
     /// Per wheelset: contact geometry at its y_rel, irregularity accelerations (z̈, θ̈) and
-    /// ẏ_rel, filled in stage 2 of each evaluation.
-    geo: RefCell<Vec<(DynSample, f64, f64, f64)>>,
+    /// ẏ_rel and y_rel, filled in stage 2 of each evaluation.
+    geo: RefCell<Vec<WheelsetGeo>>,
     jv_scratch: RefCell<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+    /// Exact memos of the per-wheelset geometry lookup and wheel–rail forces.
+    geometry_memo: RefCell<GeometryMemo>,
+    force_memo: RefCell<ForceMemo>,
+    /// The current evaluation is the one a Jacobian differences against (see `rhs_pinned`).
+    pinned: Cell<bool>,
     counters: Cell<Counters>,
     failure: RefCell<Option<RhsFailure>>,
 }
@@ -259,6 +281,9 @@ impl<'a> System<'a> {
             }),
             geo: RefCell::new(Vec::with_capacity(n)),
             jv_scratch: RefCell::new((vec![0.0; nstate], vec![0.0; nstate], vec![0.0; nstate])),
+            geometry_memo: RefCell::new(GeometryMemo::new(n)),
+            force_memo: RefCell::new(ForceMemo::new(n)),
+            pinned: Cell::new(false),
             counters: Cell::new(Counters::default()),
             failure: RefCell::new(None),
         })
@@ -353,6 +378,15 @@ impl<'a> System<'a> {
         self.evaluate(x, t, dx, None);
     }
 
+    /// ẋ = f(t, x) for the point a Jacobian is differenced about: its per-wheelset contact is
+    /// kept in the memo's pinned entries, so every column group that leaves a wheelset's
+    /// contact arguments unchanged reuses it (`contact_memo`). Same result as [`Self::rhs`].
+    pub fn rhs_pinned(&self, x: &[f64], t: f64, dx: &mut [f64]) {
+        self.pinned.set(true);
+        self.evaluate(x, t, dx, None);
+        self.pinned.set(false);
+    }
+
     /// Finite-difference Jacobian–vector product J·v ≈ (f(x + h v) − f(x)) / h.
     pub fn jv(&self, x: &[f64], t: f64, v: &[f64], jv: &mut [f64]) {
         let mut s = self.jv_scratch.borrow_mut();
@@ -405,6 +439,9 @@ impl<'a> System<'a> {
                 }
             }
         }
+        let pinned = self.pinned.get();
+        let mut geometry_memo = self.geometry_memo.borrow_mut();
+        let mut force_memo = self.force_memo.borrow_mut();
         let mut geo = self.geo.borrow_mut();
         geo.clear();
         for (w, ws) in m.wheelsets.iter().enumerate() {
@@ -423,7 +460,15 @@ impl<'a> System<'a> {
                     y_m: y_rel,
                 });
             }
-            let sol = table.lookup(y_rel);
+            let y_key = y_rel.to_bits();
+            let sol = match geometry_memo.get(w, &y_key) {
+                Some(sol) if !pinned => sol,
+                hit => {
+                    let sol = hit.unwrap_or_else(|| table.lookup(y_rel));
+                    geometry_memo.put(w, y_key, sol, pinned);
+                    sol
+                }
+            };
             let (dz_dy, droll_dy) = (sol.dz_dy, sol.droll_dy);
             // Cross-level is the right rail's height minus the left's: it rolls the wheelset negatively.
             let cl = |i: &IrregularitySample| -i.crosslevel_m / (2.0 * HALF_RAIL_BASE_M);
@@ -434,7 +479,13 @@ impl<'a> System<'a> {
             let zdd =
                 v * v * (irr_p.vertical_m - 2.0 * irr.vertical_m + irr_m.vertical_m) / (ds * ds);
             let rdd = v * v * (cl(&irr_p) - 2.0 * cl(&irr) + cl(&irr_m)) / (ds * ds);
-            geo.push((sol, zdd, rdd, ydot_rel));
+            geo.push(WheelsetGeo {
+                sol,
+                zdd,
+                rdd,
+                ydot_rel,
+                y_rel,
+            });
         }
         // Stage 3: suspension forces and the rates of the friction states.
         let mut friction = [[[0.0; MAX_FRICTION_STATES]; 3]; MAX_ELEMENTS];
@@ -483,7 +534,13 @@ impl<'a> System<'a> {
         let mut scratch = self.scratch.borrow_mut();
         for (w, ws) in m.wheelsets.iter().enumerate() {
             let b = ws.body;
-            let (ref sol, zdd, rdd, ydot_rel) = geo[w];
+            let WheelsetGeo {
+                ref sol,
+                zdd,
+                rdd,
+                ydot_rel,
+                y_rel,
+            } = geo[w];
             let body = &m.bodies[b];
             let spin = v / ws.nominal_radius_m + x[l.spin[w]];
             let motion = WheelsetMotion {
@@ -506,17 +563,49 @@ impl<'a> System<'a> {
                 inertia_roll_nm: body.inertia_kg_m2[0] * rdd
                     - ws.spin_inertia_kg_m2 * spin * omega_z,
             };
-            match solve_wheelset(
-                sol,
-                sol.y_m,
-                &motion,
-                &loads,
-                self.static_wheel_load_n[w],
-                &self.contact,
-                &mut scratch[w],
-            ) {
+            let force_key = key([
+                y_rel,
+                motion.speed_mps,
+                motion.y_m,
+                motion.y_rate_mps,
+                motion.z_rate_mps,
+                motion.yaw_rad,
+                motion.yaw_rate_rad_s,
+                motion.roll_rate_rad_s,
+                motion.spin_rad_s,
+                motion.curvature_1_per_m,
+                loads.fz_n,
+                loads.mx_nm,
+                loads.inertia_z_n,
+                loads.inertia_roll_nm,
+            ]);
+            let forces = match force_memo.get(w, &force_key) {
+                Some(wheels) if !pinned => {
+                    c.contact_reuses += 1;
+                    Ok(wheels)
+                }
+                hit => hit
+                    .map_or_else(
+                        || {
+                            solve_wheelset(
+                                sol,
+                                sol.y_m,
+                                &motion,
+                                &loads,
+                                self.static_wheel_load_n[w],
+                                &self.contact,
+                                &mut scratch[w],
+                            )
+                            .inspect(|wheels| {
+                                c.contact_patches += wheels.iter().map(|w| w.n as u64).sum::<u64>();
+                            })
+                        },
+                        Ok,
+                    )
+                    .inspect(|wheels| force_memo.put(w, force_key, *wheels, pinned)),
+            };
+            match forces {
                 Ok(wheels) => {
-                    c.contact_patches += wheels.iter().map(|w| w.n as u64).sum::<u64>();
                     for wr in &wheels {
                         gf[b][0] += wr.force_n[1];
                         gf[b][4] += wr.moment_nm[2];

@@ -1,0 +1,94 @@
+//! Exact memo of each wheelset's contact evaluation within one right-hand side.
+//!
+//! The finite-difference Jacobian evaluates f(x + h·e_G) for every column group G (45 for the
+//! Y25). A group perturbs a few bodies and friction states; the contact of a wheelset whose
+//! inputs it does not reach — its lateral position relative to the rails, its motion, the
+//! loads the suspension puts on it — is computed from *bitwise the same arguments* as in the
+//! base evaluation f(x). The geometry lookup is a pure function of y_rel, and the wheel–rail
+//! forces (`wheel_rail::solve_wheelset`) a pure function of its arguments (its scratch space
+//! holds no state between calls), so returning the stored result for equal arguments returns
+//! exactly what recomputing would: results stay bit for bit the same.
+//!
+//! Two entries per wheelset: the *pinned* one, written only by the evaluation the Jacobian
+//! differences against (f(x), marked by [`super::System::rhs_pinned`]), and the *last* one,
+//! written by every other evaluation. Keys compare bit patterns (to_bits), so −0.0 ≠ 0.0 and
+//! nothing is ever matched that was not computed from identical inputs.
+
+use super::contact_table::DynSample;
+use super::wheel_rail::WheelResult;
+
+/// Arguments of a wheelset's contact evaluation: y_rel, the 9 motion fields and the 4 loads.
+pub const CONTACT_KEY_LEN: usize = 14;
+
+/// The bit patterns of a key's values.
+pub fn key<const N: usize>(values: [f64; N]) -> [u64; N] {
+    values.map(f64::to_bits)
+}
+
+#[derive(Clone)]
+struct Entry<K, V> {
+    key: K,
+    value: V,
+}
+
+/// A pinned and a last entry, per wheelset.
+#[derive(Clone)]
+pub struct Memo<K, V> {
+    slots: Vec<[Option<Entry<K, V>>; 2]>,
+    /// Lookups answered from the memo.
+    pub hits: u64,
+}
+
+impl<K: PartialEq + Copy, V: Copy> Memo<K, V> {
+    /// An empty memo for `n` wheelsets.
+    pub fn new(n: usize) -> Self {
+        Self {
+            slots: vec![[None, None]; n],
+            hits: 0,
+        }
+    }
+
+    /// The stored value for wheelset `w` at `key`, if any.
+    pub fn get(&mut self, w: usize, key: &K) -> Option<V> {
+        let hit = self.slots[w]
+            .iter()
+            .flatten()
+            .find(|e| e.key == *key)
+            .map(|e| e.value);
+        self.hits += u64::from(hit.is_some());
+        hit
+    }
+
+    /// Stores `value` for wheelset `w` at `key`, in the pinned entry if `pinned`.
+    pub fn put(&mut self, w: usize, key: K, value: V, pinned: bool) {
+        self.slots[w][usize::from(!pinned)] = Some(Entry { key, value });
+    }
+}
+
+/// The geometry lookup memo: y_rel → table sample.
+pub type GeometryMemo = Memo<u64, DynSample>;
+/// The wheel–rail force memo: arguments → both wheels' results.
+pub type ForceMemo = Memo<[u64; CONTACT_KEY_LEN], [WheelResult; 2]>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A value stored pinned survives any number of other evaluations; the last entry is
+    /// replaced by each; a key differing in one bit (−0.0 vs 0.0) is a miss.
+    #[test]
+    fn pinned_entry_survives_and_keys_match_bitwise() {
+        let mut m: Memo<[u64; 2], f64> = Memo::new(1);
+        let base = key([1.0, 0.0]);
+        m.put(0, base, 10.0, true);
+        for i in 0..5 {
+            let k = key([1.0 + i as f64, 2.0]);
+            assert_eq!(m.get(0, &k), None);
+            m.put(0, k, i as f64, false);
+            assert_eq!(m.get(0, &base), Some(10.0));
+            assert_eq!(m.get(0, &k), Some(i as f64));
+        }
+        assert_eq!(m.get(0, &key([1.0, -0.0])), None);
+        assert_eq!(m.hits, 10);
+    }
+}
