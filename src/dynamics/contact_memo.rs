@@ -9,10 +9,10 @@
 //! holds no state between calls), so returning the stored result for equal arguments returns
 //! exactly what recomputing would: results stay bit for bit the same.
 //!
-//! Two entries per wheelset: the *pinned* one, written only by the evaluation the Jacobian
-//! differences against (f(x), marked by [`super::System::rhs_pinned`]), and the *last* one,
-//! written by every other evaluation. Keys compare bit patterns (to_bits), so −0.0 ≠ 0.0 and
-//! nothing is ever matched that was not computed from identical inputs.
+//! One entry per wheelset, written only by the evaluation the Jacobian differences against
+//! (f(x), marked by [`super::System::rhs_pinned`]) and read by the others; results are used by
+//! reference, so a reuse copies nothing. Keys compare bit patterns (to_bits), so −0.0 ≠ 0.0
+//! and nothing is ever matched that was not computed from identical inputs.
 
 use super::contact_table::DynSample;
 use super::wheel_rail::WheelResult;
@@ -25,43 +25,33 @@ pub fn key<const N: usize>(values: [f64; N]) -> [u64; N] {
     values.map(f64::to_bits)
 }
 
-#[derive(Clone)]
-struct Entry<K, V> {
-    key: K,
-    value: V,
-}
-
-/// A pinned and a last entry, per wheelset.
+/// The pinned entry of each wheelset.
 #[derive(Clone)]
 pub struct Memo<K, V> {
-    slots: Vec<[Option<Entry<K, V>>; 2]>,
-    /// Lookups answered from the memo.
-    pub hits: u64,
+    slots: Vec<Option<(K, V)>>,
 }
 
 impl<K: PartialEq + Copy, V: Copy> Memo<K, V> {
     /// An empty memo for `n` wheelsets.
     pub fn new(n: usize) -> Self {
         Self {
-            slots: vec![[None, None]; n],
-            hits: 0,
+            slots: vec![None; n],
         }
     }
 
-    /// The stored value for wheelset `w` at `key`, if any.
-    pub fn get(&mut self, w: usize, key: &K) -> Option<V> {
-        let hit = self.slots[w]
-            .iter()
-            .flatten()
-            .find(|e| e.key == *key)
-            .map(|e| e.value);
-        self.hits += u64::from(hit.is_some());
-        hit
+    /// Whether wheelset `w`'s entry was computed at `key`.
+    pub fn matches(&self, w: usize, key: &K) -> bool {
+        self.slots[w].as_ref().is_some_and(|(k, _)| k == key)
     }
 
-    /// Stores `value` for wheelset `w` at `key`, in the pinned entry if `pinned`.
-    pub fn put(&mut self, w: usize, key: K, value: V, pinned: bool) {
-        self.slots[w][usize::from(!pinned)] = Some(Entry { key, value });
+    /// Wheelset `w`'s stored value (after [`Self::matches`]).
+    pub fn value(&self, w: usize) -> &V {
+        &self.slots[w].as_ref().expect("memo entry").1
+    }
+
+    /// Stores `value` computed at `key` as wheelset `w`'s entry.
+    pub fn put(&mut self, w: usize, key: K, value: V) {
+        self.slots[w] = Some((key, value));
     }
 }
 
@@ -90,5 +80,25 @@ mod tests {
         }
         assert_eq!(m.get(0, &key([1.0, -0.0])), None);
         assert_eq!(m.hits, 10);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The entry matches only its own key, bit for bit (−0.0 is not 0.0), and is replaced by
+    /// the next put.
+    #[test]
+    fn entry_matches_its_key_bitwise() {
+        let mut m: Memo<[u64; 2], f64> = Memo::new(2);
+        let base = key([1.0, 0.0]);
+        assert!(!m.matches(0, &base));
+        m.put(0, base, 10.0);
+        assert!(m.matches(0, &base) && !m.matches(1, &base));
+        assert_eq!(*m.value(0), 10.0);
+        assert!(!m.matches(0, &key([1.0, -0.0])));
+        m.put(0, key([2.0, 0.0]), 3.0);
+        assert!(!m.matches(0, &base));
     }
 }

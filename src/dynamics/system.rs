@@ -461,13 +461,14 @@ impl<'a> System<'a> {
                 });
             }
             let y_key = y_rel.to_bits();
-            let sol = match geometry_memo.get(w, &y_key) {
-                Some(sol) if !pinned => sol,
-                hit => {
-                    let sol = hit.unwrap_or_else(|| table.lookup(y_rel));
-                    geometry_memo.put(w, y_key, sol, pinned);
-                    sol
+            let sol = if !pinned && geometry_memo.matches(w, &y_key) {
+                *geometry_memo.value(w)
+            } else {
+                let sol = table.lookup(y_rel);
+                if pinned {
+                    geometry_memo.put(w, y_key, sol);
                 }
+                sol
             };
             let (dz_dy, droll_dy) = (sol.dz_dy, sol.droll_dy);
             // Cross-level is the right rail's height minus the left's: it rolls the wheelset negatively.
@@ -579,34 +580,35 @@ impl<'a> System<'a> {
                 loads.inertia_z_n,
                 loads.inertia_roll_nm,
             ]);
-            let forces = match force_memo.get(w, &force_key) {
-                Some(wheels) if !pinned => {
+            let reuse = !pinned && force_memo.matches(w, &force_key);
+            let fresh = (!reuse).then(|| {
+                solve_wheelset(
+                    sol,
+                    sol.y_m,
+                    &motion,
+                    &loads,
+                    self.static_wheel_load_n[w],
+                    &self.contact,
+                    &mut scratch[w],
+                )
+            });
+            if let (true, Some(Ok(wheels))) = (pinned, &fresh) {
+                force_memo.put(w, force_key, *wheels);
+            }
+            let forces = match &fresh {
+                None => {
                     c.contact_reuses += 1;
+                    Ok(force_memo.value(w))
+                }
+                Some(Ok(wheels)) => {
+                    c.contact_patches += wheels.iter().map(|w| w.n as u64).sum::<u64>();
                     Ok(wheels)
                 }
-                hit => hit
-                    .map_or_else(
-                        || {
-                            solve_wheelset(
-                                sol,
-                                sol.y_m,
-                                &motion,
-                                &loads,
-                                self.static_wheel_load_n[w],
-                                &self.contact,
-                                &mut scratch[w],
-                            )
-                            .inspect(|wheels| {
-                                c.contact_patches += wheels.iter().map(|w| w.n as u64).sum::<u64>();
-                            })
-                        },
-                        Ok,
-                    )
-                    .inspect(|wheels| force_memo.put(w, force_key, *wheels, pinned)),
+                Some(Err(failure)) => Err(failure),
             };
             match forces {
                 Ok(wheels) => {
-                    for wr in &wheels {
+                    for wr in wheels {
                         gf[b][0] += wr.force_n[1];
                         gf[b][4] += wr.moment_nm[2];
                         spin_acc[w] += wr.axle_torque_nm;
@@ -630,13 +632,13 @@ impl<'a> System<'a> {
                             spin_rad_s: spin,
                             motion,
                             geometry: *sol,
-                            wheels,
+                            wheels: *wheels,
                         });
                     }
                 }
                 Err(failure) => self.fail(RhsFailure::Contact {
                     wheelset: w,
-                    failure,
+                    failure: failure.clone(),
                 }),
             }
         }
