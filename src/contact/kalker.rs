@@ -91,6 +91,9 @@ const C33: [[f64; 3]; 19] = [
     [0.868, 0.674, 0.446], [0.828, 0.601, 0.341], [0.795, 0.526, 0.228],
 ];
 
+/// ln of every tabulated ratio, computed once.
+static LN_RATIO: std::sync::LazyLock<[f64; 19]> = std::sync::LazyLock::new(|| RATIO.map(f64::ln));
+
 /// Smallest / largest a/b used; beyond, the ratio is clamped (module doc).
 pub const RATIO_CLAMP: (f64, f64) = (0.01, 100.0);
 
@@ -105,7 +108,7 @@ fn locate(a_over_b: f64) -> (usize, f64, bool) {
         None => RATIO.len() - 2,
     }
     .min(RATIO.len() - 2);
-    let (x0, x1) = (RATIO[k].ln(), RATIO[k + 1].ln());
+    let (x0, x1) = (LN_RATIO[k], LN_RATIO[k + 1]);
     let t = (x - x0) / (x1 - x0);
     (k, t, !(0.0..=1.0).contains(&t))
 }

@@ -62,6 +62,20 @@ fn g_node(i: usize) -> f64 {
     (G_RANGE.0.ln() + (G_RANGE.1 / G_RANGE.0).ln() * i as f64 / (NG - 1) as f64).exp()
 }
 
+/// ln of the g range and every node's g, computed once (the same expressions as
+/// [`g_node`], so the lookups are bitwise what computing them per call gave).
+struct GNodes {
+    ln_lo: f64,
+    ln_hi: f64,
+    g: [f64; NG],
+}
+
+static G_NODES: std::sync::LazyLock<GNodes> = std::sync::LazyLock::new(|| GNodes {
+    ln_lo: G_RANGE.0.ln(),
+    ln_hi: G_RANGE.1.ln(),
+    g: std::array::from_fn(g_node),
+});
+
 fn u_of(c: f64) -> f64 {
     c / (C_MAP + c.abs())
 }
@@ -199,8 +213,9 @@ impl CreepTable {
         if over > 1.0 {
             q.iter_mut().for_each(|v| *v /= over);
         }
-        let (ig, _) = locate(g.ln(), G_RANGE.0.ln(), G_RANGE.1.ln(), NG);
-        let wg = ((g - g_node(ig)) / (g_node(ig + 1) - g_node(ig))).clamp(0.0, 1.0);
+        let nodes = &*G_NODES;
+        let (ig, _) = locate(g.ln(), nodes.ln_lo, nodes.ln_hi, NG);
+        let wg = ((g - nodes.g[ig]) / (nodes.g[ig + 1] - nodes.g[ig])).clamp(0.0, 1.0);
         let (ix, wx) = locate_c(q[0], 0.0, NU);
         let (iy, wy) = locate_c(q[1], 0.0, NU);
         let (ip, wp) = locate_c(q[2], -U_MAX, NP);
