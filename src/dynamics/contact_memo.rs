@@ -64,29 +64,6 @@ pub type ForceMemo = Memo<[u64; CONTACT_KEY_LEN], [WheelResult; 2]>;
 mod tests {
     use super::*;
 
-    /// A value stored pinned survives any number of other evaluations; the last entry is
-    /// replaced by each; a key differing in one bit (−0.0 vs 0.0) is a miss.
-    #[test]
-    fn pinned_entry_survives_and_keys_match_bitwise() {
-        let mut m: Memo<[u64; 2], f64> = Memo::new(1);
-        let base = key([1.0, 0.0]);
-        m.put(0, base, 10.0, true);
-        for i in 0..5 {
-            let k = key([1.0 + i as f64, 2.0]);
-            assert_eq!(m.get(0, &k), None);
-            m.put(0, k, i as f64, false);
-            assert_eq!(m.get(0, &base), Some(10.0));
-            assert_eq!(m.get(0, &k), Some(i as f64));
-        }
-        assert_eq!(m.get(0, &key([1.0, -0.0])), None);
-        assert_eq!(m.hits, 10);
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
     /// The entry matches only its own key, bit for bit (−0.0 is not 0.0), and is replaced by
     /// the next put.
     #[test]
