@@ -90,6 +90,9 @@ pub struct NewtonLu {
     /// rows, as (index, value), starting at `l_start[k]`/`u_start[k]`; U's diagonal apart.
     l_start: Vec<usize>,
     l: Vec<(usize, f64)>,
+    /// L again by rows (row i: columns j < i), for the forward solve's dot products.
+    lr_start: Vec<usize>,
+    lr: Vec<(usize, f64)>,
     u_start: Vec<usize>,
     u: Vec<(usize, f64)>,
     diag: Vec<f64>,
@@ -122,6 +125,8 @@ impl NewtonLu {
         self.fill.clear();
         self.symbolic = FactorPattern::default();
         self.l_start = vec![0; n + 1];
+        self.lr_start = vec![0; n + 2];
+        self.lr = Vec::with_capacity(n * n);
         self.u_start = vec![0; n + 1];
         self.l = Vec::with_capacity(n * n);
         self.u = Vec::with_capacity(n * n);
@@ -192,6 +197,23 @@ impl NewtonLu {
         }
         self.l_start[n] = self.l.len();
         self.u_start[n] = self.u.len();
+        // L by rows: count, prefix-sum, scatter (columns come out ascending in each row).
+        self.lr_start.iter_mut().for_each(|s| *s = 0);
+        for &(i, _) in &self.l {
+            self.lr_start[i + 2] += 1;
+        }
+        for i in 2..n + 2 {
+            self.lr_start[i] += self.lr_start[i - 1];
+        }
+        self.lr.clear();
+        self.lr.resize(self.l.len(), (0, 0.0));
+        for k in 0..n {
+            for &(i, v) in &self.l[self.l_start[k]..self.l_start[k + 1]] {
+                let at = &mut self.lr_start[i + 1];
+                self.lr[*at] = (k, v);
+                *at += 1;
+            }
+        }
     }
 
     /// Writes A's pattern entries into w (and zeros into the fill); returns how many of them
@@ -370,13 +392,12 @@ impl NewtonLu {
         for (yi, &r) in y.iter_mut().zip(&self.rows) {
             *yi = b[r];
         }
-        for k in 0..n {
-            let yk = y[k];
-            if yk != 0.0 {
-                for &(i, l) in &self.l[self.l_start[k]..self.l_start[k + 1]] {
-                    y[i] -= l * yk;
-                }
+        for i in 0..n {
+            let mut acc = y[i];
+            for &(j, l) in &self.lr[self.lr_start[i]..self.lr_start[i + 1]] {
+                acc -= l * y[j];
             }
+            y[i] = acc;
         }
         for k in (0..n).rev() {
             let mut acc = y[k];
