@@ -121,6 +121,8 @@ pub fn write_outputs(
         "max_abs_y_mm": r.history.max_abs_y_m() * 1e3,
         "flange_contact_fraction": r.history.flange_contact_fraction(),
         "timing_s": r.timing,
+        "solver": r.solver,
+        "jacobian_evaluations": r.jacobian_evaluations,
         "error": error,
     });
     write_json(&out.join("summary.json"), &summary)?;

@@ -139,6 +139,8 @@ pub struct FdJacobian {
     pub jacobians: u64,
     /// Products computed.
     pub products: u64,
+    /// Seconds spent in products (their right-hand sides included).
+    pub seconds: f64,
 }
 
 impl FdJacobian {
@@ -159,6 +161,7 @@ impl FdJacobian {
             jac_valid: false,
             jacobians: 0,
             products: 0,
+            seconds: 0.0,
         })
     }
 
@@ -169,6 +172,12 @@ impl FdJacobian {
 
     /// J(t, x)·v into `jv`.
     pub fn product(&mut self, sys: &System, x: &[f64], t: f64, v: &[f64], jv: &mut [f64]) {
+        let t0 = std::time::Instant::now();
+        self.product_untimed(sys, x, t, v, jv);
+        self.seconds += t0.elapsed().as_secs_f64();
+    }
+
+    fn product_untimed(&mut self, sys: &System, x: &[f64], t: f64, v: &[f64], jv: &mut [f64]) {
         self.products += 1;
         if !(self.valid && self.t == t && self.x == x) {
             self.x.copy_from_slice(x);

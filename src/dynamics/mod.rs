@@ -15,6 +15,7 @@ pub mod simulate;
 pub mod stability;
 pub mod suspension;
 pub mod system;
+pub mod timed_lu;
 pub mod wheel_rail;
 
 pub use history::{PointSample, Sample, TimeHistory, WheelSample, WheelsetSample};

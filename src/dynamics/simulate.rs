@@ -9,6 +9,7 @@ use super::history::{Sample, TimeHistory, sample_from};
 use super::kinematics::Wheel;
 use super::newton_lu::NewtonLu;
 use super::system::{Counters, RhsFailure, System};
+use super::timed_lu::{Timed, linear_solver_seconds};
 use super::wheel_rail::ContactFailure;
 use diffsol::{NalgebraLU, NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason, Vector};
 use std::time::Instant;
@@ -177,6 +178,12 @@ pub struct Timing {
     pub sampling_s: f64,
     /// Integrator including its right-hand side calls (s).
     pub integrator_s: f64,
+    /// Of the integrator: all right-hand side evaluations, the Jacobians' included (s).
+    pub rhs_s: f64,
+    /// Of the integrator: the finite-difference Jacobians (their right-hand sides included) (s).
+    pub jacobian_s: f64,
+    /// Of the integrator: factorising and solving the Newton matrix (s).
+    pub linear_solver_s: f64,
 }
 
 /// The result of a run.
@@ -276,6 +283,7 @@ fn fail(
 ) -> Box<RunFailure> {
     partial.timing.total_s = start.elapsed().as_secs_f64();
     partial.counters = sys.counters();
+    partial.timing.rhs_s = sys.rhs_seconds();
     Box::new(RunFailure { error, partial })
 }
 
@@ -367,24 +375,33 @@ pub fn simulate(
         };
     }
     let multibody = sys.model.bodies.len() > 1;
+    let lu_s0 = linear_solver_seconds();
     let outcome = match opts.integrator {
         Integrator::Tsit45 => run_with!(problem.tsit45()),
         // A vehicle of several bodies has a Newton matrix sparse by its topology: the sparse LU
         // (newton_lu.rs) factorises the Y25's in ≈ 1/10 of a dense LU's time. A single body's
         // matrix (the suspended wheelset: 5 states) is dense and stays with the dense LU.
-        Integrator::Bdf if multibody => run_with!(problem.bdf::<NewtonLu>()),
-        Integrator::Bdf => run_with!(problem.bdf::<NalgebraLU<f64>>()),
-        Integrator::Esdirk34 if multibody => run_with!(problem.esdirk34::<NewtonLu>()),
-        Integrator::Esdirk34 => run_with!(problem.esdirk34::<NalgebraLU<f64>>()),
+        Integrator::Bdf if multibody => run_with!(problem.bdf::<Timed<NewtonLu>>()),
+        Integrator::Bdf => run_with!(problem.bdf::<Timed<NalgebraLU<f64>>>()),
+        Integrator::Esdirk34 if multibody => run_with!(problem.esdirk34::<Timed<NewtonLu>>()),
+        Integrator::Esdirk34 => run_with!(problem.esdirk34::<Timed<NalgebraLU<f64>>>()),
     };
-    let jacobians = fd.borrow().jacobians;
+    let (jacobians, jacobian_s) = {
+        let fd = fd.borrow();
+        (fd.jacobians, fd.seconds)
+    };
+    let stamp = |r: &mut RunResult| {
+        r.jacobian_evaluations = jacobians;
+        r.timing.jacobian_s = jacobian_s;
+        r.timing.linear_solver_s = linear_solver_seconds() - lu_s0;
+    };
     match outcome {
         Ok(mut r) => {
-            r.jacobian_evaluations = jacobians;
+            stamp(&mut r);
             Ok(r)
         }
         Err(mut f) => {
-            f.partial.jacobian_evaluations = jacobians;
+            stamp(&mut f.partial);
             Err(f)
         }
     }
@@ -541,5 +558,6 @@ where
     result.timing.total_s = start.elapsed().as_secs_f64();
     result.timing.sampling_s = sampling;
     result.timing.integrator_s = integ.elapsed().as_secs_f64() - sampling;
+    result.timing.rhs_s = sys.rhs_seconds();
     Ok(result)
 }

@@ -23,6 +23,7 @@ use super::wheel_rail::{
 use crate::track::{Irregularity, IrregularitySample, Track, TrackPoint};
 use crate::vehicle::{Attach, GRAVITY_M_S2, Model, NDOF};
 use std::cell::{Cell, RefCell};
+use std::time::Instant;
 
 /// Half the distance between the rail contact lines, for cross-level → roll (m).
 pub const HALF_RAIL_BASE_M: f64 = 0.75;
@@ -212,6 +213,7 @@ pub struct System<'a> {
     force_memo: RefCell<ForceMemo>,
     /// The current evaluation is the one a Jacobian differences against (see `rhs_pinned`).
     pinned: Cell<bool>,
+    rhs_seconds: Cell<f64>,
     counters: Cell<Counters>,
     failure: RefCell<Option<RhsFailure>>,
 }
@@ -284,6 +286,7 @@ impl<'a> System<'a> {
             geometry_memo: RefCell::new(GeometryMemo::new(n)),
             force_memo: RefCell::new(ForceMemo::new(n)),
             pinned: Cell::new(false),
+            rhs_seconds: Cell::new(0.0),
             counters: Cell::new(Counters::default()),
             failure: RefCell::new(None),
         })
@@ -375,7 +378,16 @@ impl<'a> System<'a> {
 
     /// f(t, x) into dx.
     pub fn rhs(&self, x: &[f64], t: f64, dx: &mut [f64]) {
+        let t0 = Instant::now();
         self.evaluate(x, t, dx, None);
+        self.rhs_seconds
+            .set(self.rhs_seconds.get() + t0.elapsed().as_secs_f64());
+    }
+
+    /// Seconds spent in [`Self::rhs`] and [`Self::rhs_pinned`] (the integrator's evaluations;
+    /// recording's [`Self::detail`] not included).
+    pub fn rhs_seconds(&self) -> f64 {
+        self.rhs_seconds.get()
     }
 
     /// ẋ = f(t, x) for the point a Jacobian is differenced about: its per-wheelset contact is
@@ -383,7 +395,7 @@ impl<'a> System<'a> {
     /// contact arguments unchanged reuses it (`contact_memo`). Same result as [`Self::rhs`].
     pub fn rhs_pinned(&self, x: &[f64], t: f64, dx: &mut [f64]) {
         self.pinned.set(true);
-        self.evaluate(x, t, dx, None);
+        self.rhs(x, t, dx);
         self.pinned.set(false);
     }
 
