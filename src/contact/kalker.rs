@@ -154,6 +154,19 @@ pub fn kalker_coefficients(a_over_b: f64, poisson_ratio: f64) -> KalkerCoefficie
     }
 }
 
+/// Kalker's C11, C22, C23 alone (the creep coefficients, without the spin-moment C33), as
+/// [`kalker_coefficients`] computes them.
+pub fn kalker_creep_coefficients(a_over_b: f64, poisson_ratio: f64) -> [f64; 3] {
+    let g = if a_over_b.is_nan() { 1.0 } else { a_over_b };
+    let nu = if poisson_ratio.is_nan() {
+        0.25
+    } else {
+        poisson_ratio.clamp(0.0, 0.5)
+    };
+    let at = locate(g);
+    [&C11, &C22, &C23].map(|col| coefficient(col, at, nu))
+}
+
 #[cfg(test)]
 #[path = "kalker_tests.rs"]
 mod tests;

@@ -7,7 +7,7 @@ use super::*;
 fn table_nodes_are_reproduced_and_match_the_reference_csv() {
     for (i, &g) in RATIO.iter().enumerate() {
         for (j, nu) in [0.0, 0.25, 0.5].into_iter().enumerate() {
-            let k = kalker_coefficients(g, nu);
+            let k = super::kalker_coefficients(g, nu);
             assert!((k.c11 - C11[i][j]).abs() < 1e-12, "C11 at {g}, {nu}");
             assert!((k.c22 - C22[i][j]).abs() < 1e-12);
             assert!((k.c23 - C23[i][j]).abs() < 1e-12);
@@ -80,4 +80,21 @@ fn extrapolation_follows_thin_strip_asymptotics_and_clamps() {
     // Garbage in: finite, positive out (no panic).
     let nan = kalker_coefficients(f64::NAN, f64::NAN);
     assert!(nan.c11.is_finite() && nan.c11 > 0.0);
+}
+
+/// The creep-only coefficients are the full set's c11, c22, c23 bit for bit, inside the table,
+/// at its ends, clamped and extrapolated (they share `locate` and `coefficient`).
+#[test]
+fn creep_coefficients_are_the_full_sets() {
+    for g in [0.005, 0.01, 0.1, 0.37, 1.0, 2.2, 9.9, 100.0, 250.0] {
+        for nu in [0.0, 0.25, 0.28, 0.5] {
+            let k = super::kalker_coefficients(g, nu);
+            let [c11, c22, c23] = super::kalker_creep_coefficients(g, nu);
+            assert_eq!(
+                [c11, c22, c23].map(f64::to_bits),
+                [k.c11, k.c22, k.c23].map(f64::to_bits),
+                "g = {g}, ν = {nu}"
+            );
+        }
+    }
 }

@@ -23,7 +23,7 @@
 
 use crate::contact::{
     ContactError, Creepages, FastsimWorkspace, Forces, HertzPatch, Material, fastsim,
-    kalker_coefficients,
+    kalker_creep_coefficients,
 };
 use std::sync::{Arc, Mutex, OnceLock};
 
@@ -105,14 +105,14 @@ fn locate_c(c: f64, lo: f64, n: usize) -> (usize, f64) {
 /// Normalised creepages (X, Y, Φ) and Kalker's ratio g of a patch (module doc).
 fn normalise(patch: &HertzPatch, c: &Creepages, mu: f64, mat: &Material) -> (f64, [f64; 3]) {
     let g = patch.a_m / patch.b_m;
-    let k = kalker_coefficients(g, mat.poisson_ratio);
+    let [c11, c22, c23] = kalker_creep_coefficients(g, mat.poisson_ratio);
     let s = mat.shear_modulus_pa() / (mu * patch.p0_pa);
     (
         g,
         [
-            0.375 * k.c11 * s * c.xi,
-            0.375 * k.c22 * s * c.eta,
-            4.0 * k.c23 * s * patch.b_m * c.phi_per_m / (std::f64::consts::PI * g.sqrt()),
+            0.375 * c11 * s * c.xi,
+            0.375 * c22 * s * c.eta,
+            4.0 * c23 * s * patch.b_m * c.phi_per_m / (std::f64::consts::PI * g.sqrt()),
         ],
     )
 }

@@ -200,7 +200,7 @@ fn table_has_kalkers_linear_coefficients_at_small_creepage() {
         let n = 80e3;
         let ab = 3.0 * n / (2.0 * std::f64::consts::PI * 1.2e9);
         let p = patch((ab * g).sqrt(), (ab / g).sqrt(), n);
-        let k = kalker_coefficients(g, mat.poisson_ratio);
+        let k = crate::contact::kalker_coefficients(g, mat.poisson_ratio);
         for s in [1e-5, 1e-4] {
             let c = |xi, eta, phi_per_m| Creepages { xi, eta, phi_per_m };
             let cases = [
