@@ -29,29 +29,12 @@
 use diffsol::{Context, LaError, LaLinearOp, Matrix, MatrixCommon, NalgebraMat, Vector};
 use diffsol_la::error::LinearSolverError;
 use std::cell::RefCell;
+use symbolic::{FactorPattern, markowitz_order, symbolic};
+
+mod symbolic;
 
 /// Threshold of the pivot test (see the module doc).
 const PIVOT_THRESHOLD: f64 = 0.1;
-
-/// Column patterns of L and row patterns of U, in factor coordinates.
-#[derive(Default, Clone)]
-struct FactorPattern {
-    /// Rows i > k of L's column k: `l_row[l_start[k]..l_start[k + 1]]`.
-    l_start: Vec<usize>,
-    l_row: Vec<usize>,
-    /// Columns j > k of U's row k: `u_col[u_start[k]..u_start[k + 1]]`.
-    u_start: Vec<usize>,
-    u_col: Vec<usize>,
-}
-
-impl FactorPattern {
-    fn l(&self, k: usize) -> &[usize] {
-        &self.l_row[self.l_start[k]..self.l_start[k + 1]]
-    }
-    fn u(&self, k: usize) -> &[usize] {
-        &self.u_col[self.u_start[k]..self.u_start[k + 1]]
-    }
-}
 
 /// Counts of the solver's work, for tests and diagnostics.
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
@@ -231,10 +214,6 @@ impl NewtonLu {
         nonzeros
     }
 
-    fn bit(set: &[u64], i: usize) -> bool {
-        set[i / 64] >> (i % 64) & 1 == 1
-    }
-
     /// Adds A's nonzeros (and the diagonal) to the pattern.
     fn add_to_pattern(&mut self, a: &[f64]) {
         let (n, words) = (self.n, self.words);
@@ -251,49 +230,8 @@ impl NewtonLu {
     fn analyse(&mut self) {
         self.counters.orderings += 1;
         self.order = markowitz_order(self.n, self.words, &self.pattern);
-        let (n, words) = (self.n, self.words);
-        // Pattern in factor coordinates, then symbolic elimination.
-        let mut rows = vec![0u64; n * words];
-        for i in 0..n {
-            for j in 0..n {
-                if Self::bit(&self.pattern[self.order[i] * words..], self.order[j]) {
-                    rows[i * words + j / 64] |= 1 << (j % 64);
-                }
-            }
-        }
-        let original = rows.clone();
-        for k in 0..n {
-            let row_k: Vec<u64> = rows[k * words..(k + 1) * words].to_vec();
-            for i in k + 1..n {
-                if Self::bit(&rows[i * words..], k) {
-                    for (w, &rk) in rows[i * words..(i + 1) * words].iter_mut().zip(&row_k) {
-                        *w |= rk;
-                    }
-                }
-            }
-        }
-        let mut fp = FactorPattern::default();
-        self.gather.clear();
-        self.fill.clear();
-        for k in 0..n {
-            fp.l_start.push(fp.l_row.len());
-            fp.u_start.push(fp.u_col.len());
-            fp.l_row
-                .extend((k + 1..n).filter(|&i| Self::bit(&rows[i * words..], k)));
-            fp.u_col
-                .extend((k + 1..n).filter(|&j| Self::bit(&rows[k * words..], j)));
-            for j in 0..n {
-                if Self::bit(&original[k * words..], j) {
-                    self.gather
-                        .push((k * n + j, self.order[j] * n + self.order[k]));
-                } else if Self::bit(&rows[k * words..], j) {
-                    self.fill.push(k * n + j);
-                }
-            }
-        }
-        fp.l_start.push(fp.l_row.len());
-        fp.u_start.push(fp.u_col.len());
-        self.symbolic = fp;
+        let s = symbolic(self.n, self.words, &self.pattern, &self.order);
+        (self.symbolic, self.gather, self.fill) = (s.factors, s.gather, s.fill);
     }
 
     /// Elimination with the symbolic pivots; false if a pivot fails the threshold test.
@@ -443,62 +381,6 @@ impl NewtonLu {
     }
 }
 
-/// Symbolic Markowitz order on the diagonal of `pattern` (row bitsets), with fill.
-fn markowitz_order(n: usize, words: usize, pattern: &[u64]) -> Vec<usize> {
-    let bit = |set: &[u64], i: usize| set[i / 64] >> (i % 64) & 1 == 1;
-    let mut row = pattern.to_vec();
-    let mut col = vec![0u64; n * words];
-    for r in 0..n {
-        for c in 0..n {
-            if bit(&row[r * words..], c) {
-                col[c * words + r / 64] |= 1 << (r % 64);
-            }
-        }
-    }
-    let mut active = vec![!0u64; words];
-    if !n.is_multiple_of(64) {
-        active[words - 1] = (1u64 << (n % 64)) - 1;
-    }
-    let count = |set: &[u64], active: &[u64]| -> u64 {
-        set.iter()
-            .zip(active)
-            .map(|(s, a)| u64::from((s & a).count_ones()))
-            .sum()
-    };
-    let mut order = Vec::with_capacity(n);
-    for _ in 0..n {
-        let mut best = (u64::MAX, 0);
-        for k in (0..n).filter(|&k| bit(&active, k)) {
-            let r = count(&row[k * words..(k + 1) * words], &active);
-            let c = count(&col[k * words..(k + 1) * words], &active);
-            let cost = (r - 1) * (c - 1);
-            if cost < best.0 {
-                best = (cost, k);
-            }
-        }
-        let k = best.1;
-        order.push(k);
-        active[k / 64] &= !(1u64 << (k % 64));
-        // Fill: every row with an entry in column k gets row k's entries, and every column
-        // with an entry in row k gets column k's entries.
-        let row_k: Vec<u64> = row[k * words..(k + 1) * words].to_vec();
-        let col_k: Vec<u64> = col[k * words..(k + 1) * words].to_vec();
-        for i in (0..n).filter(|&i| i != k) {
-            if bit(&col_k, i) {
-                for (w, &rk) in row[i * words..(i + 1) * words].iter_mut().zip(&row_k) {
-                    *w |= rk;
-                }
-            }
-            if bit(&row_k, i) {
-                for (w, &ck) in col[i * words..(i + 1) * words].iter_mut().zip(&col_k) {
-                    *w |= ck;
-                }
-            }
-        }
-    }
-    order
-}
-
 type Ctx = diffsol::NalgebraContext;
 type Vec64 = diffsol::NalgebraVec<f64>;
 
@@ -540,5 +422,4 @@ impl diffsol_la::LinearSolver<NalgebraMat<f64>> for NewtonLu {
 }
 
 #[cfg(test)]
-#[path = "newton_lu_tests.rs"]
 mod tests;
