@@ -379,7 +379,7 @@ pub fn simulate(
     let outcome = match opts.integrator {
         Integrator::Tsit45 => run_with!(problem.tsit45()),
         // A vehicle of several bodies has a Newton matrix sparse by its topology: the sparse LU
-        // (newton_lu.rs) factorises the Y25's in ≈ 1/10 of a dense LU's time. A single body's
+        // (newton_lu) factorises the Y25's in ≈ 1/10 of a dense LU's time. A single body's
         // matrix (the suspended wheelset: 5 states) is dense and stays with the dense LU.
         Integrator::Bdf if multibody => run_with!(problem.bdf::<Timed<NewtonLu>>()),
         Integrator::Bdf => run_with!(problem.bdf::<Timed<NalgebraLU<f64>>>()),
