@@ -55,7 +55,8 @@ pub fn patch_of(
 }
 
 /// Reusable evaluator: FASTSIM workspace, law, material, friction (no allocation per point).
-#[derive(Debug)]
+/// Cloned once per wheel and lap when the wheels' wear is computed in parallel.
+#[derive(Debug, Clone)]
 pub struct PointWear {
     ws: FastsimWorkspace,
     /// Wear law.

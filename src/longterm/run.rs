@@ -457,17 +457,34 @@ impl WearRun {
     }
 
     /// Closed loop: every loaded point of every sample of a fresh lap on the current profiles.
-    #[allow(clippy::needless_range_loop)] // side indexes accumulators, profiles and wheels alike
+    /// The wheels are independent, so each is accumulated on its own thread (rayon) with its own
+    /// evaluator, in sample order as before: the result is bitwise the sequential one. Of
+    /// several failing wheels, the first in wheel order is reported.
     fn accumulate_history(
         &mut self,
         h: &TimeHistory,
     ) -> Result<Vec<[WearAccumulator; 2]>, LongtermError> {
-        let mut accs = self.accumulators()?;
+        use rayon::prelude::*;
+        let accs = self.accumulators()?;
         let d = self.state.lap_m / h.samples.len() as f64;
-        for s in &h.samples {
-            for (w, ws) in s.wheelsets.iter().enumerate() {
-                for side in 0..2 {
-                    for p in ws.wheels[side].points.iter().flatten() {
+        let v = self.state.options.speed_mps;
+        let this = &*self;
+        let jobs: Vec<(usize, usize, WearAccumulator)> = accs
+            .into_iter()
+            .enumerate()
+            .flat_map(|(w, [l, r])| [(w, 0, l), (w, 1, r)])
+            .collect();
+        let done: Vec<Result<WearAccumulator, LongtermError>> = jobs
+            .into_par_iter()
+            .map(|(w, side, mut acc)| {
+                let mut pw = this.pw.clone();
+                let profile = if side == 0 {
+                    &this.sc.wheels[w].left
+                } else {
+                    &this.sc.wheels[w].right
+                };
+                for s in &h.samples {
+                    for p in s.wheelsets[w].wheels[side].points.iter().flatten() {
                         let lp = LoadedPoint {
                             geometry: p.geometry(),
                             normal_n: p.normal_n,
@@ -477,12 +494,20 @@ impl WearRun {
                                 phi_per_m: p.phi_per_m,
                             },
                         };
-                        self.add(&mut accs[w][side], w, side, &lp, d, s.s_m)?;
+                        pw.add(&mut acc, profile, side, &lp, d, v).map_err(|e| {
+                            this.wheel_err(w, side, format!("at s = {:.1} m: {e}", s.s_m))
+                        })?;
                     }
                 }
-            }
+                Ok(acc)
+            })
+            .collect();
+        let mut out = Vec::with_capacity(done.len() / 2);
+        let mut it = done.into_iter();
+        while let (Some(l), Some(r)) = (it.next(), it.next()) {
+            out.push([l?, r?]);
         }
-        Ok(accs)
+        Ok(out)
     }
 
     /// Methods I–IV: each class on the current profiles, weighted by its count.
