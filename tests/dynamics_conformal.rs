@@ -6,19 +6,15 @@
 //! and the roll balance asked the other wheel for a negative load: the dynamics stopped with a
 //! spurious wheel lift at s = 244.6 m.
 
-use std::path::Path;
-use wheelwear::dynamics::scenario::Scenario;
+mod common;
+
+use common::root;
 use wheelwear::dynamics::{RunOptions, simulate};
 use wheelwear::geometry::{
     FLANGE_ANGLE_RAD, GeometryTable, RailPair, TableOptions, WheelsetProfiles,
 };
 use wheelwear::profile::{Profile, ProfileKind};
-use wheelwear::track::{Irregularity, IrregularityOptions, Track};
-use wheelwear::vehicle::{GRAVITY_M_S2, load_vehicle};
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use wheelwear::vehicle::GRAVITY_M_S2;
 
 fn worn(side: &str) -> String {
     root()
@@ -78,22 +74,8 @@ fn flange_contact_on_a_conformal_worn_wheel_keeps_a_tread_point() {
 /// straight track shifts load toward the flanging wheel but never lifts the other one.
 #[test]
 fn flange_contact_on_straight_track_does_not_lift_the_other_wheel() {
-    let sets = vec![
-        format!("wheelset.wheel_profile_left={}", worn("left")),
-        format!("wheelset.wheel_profile_right={}", worn("right")),
-    ];
-    let model = load_vehicle(&root().join("vehicles/wheelset.toml"), &sets).unwrap();
-    let text = std::fs::read_to_string(root().join("tracks/reference-line.toml"))
-        .unwrap()
-        .replace("rail_inclination = \"1:40\"", "rail_inclination = \"1:20\"");
-    let track = Track::from_toml_str(&text, &root().join("tracks")).unwrap();
-    assert!((track.rail_inclination_rad() - 0.05f64.atan()).abs() < 1e-9);
-    let irr = Irregularity::from_csv(
-        track.irregularity_path().unwrap(),
-        &IrregularityOptions::default(),
-    )
-    .unwrap();
-    let sc = Scenario::new(model, track, Some(irr), TableOptions::default()).unwrap();
+    let sc = common::worn_120_scenario("worn120", true);
+    assert!((sc.track.rail_inclination_rad() - 0.05f64.atan()).abs() < 1e-9);
     let sys = sc.system(40.0, 0.0).unwrap();
     let opts = RunOptions {
         distance_m: 260.0,

@@ -139,13 +139,7 @@ fn coefficient(col: &[[f64; 3]; 19], (k, t, out): (usize, f64, bool), nu: f64) -
 /// ν ∈ [0, 0.5]. Non-finite or non-positive a/b is treated as the clamp limit; ν is clamped to
 /// [0, 0.5] (validated upstream by [`super::Material`]).
 pub fn kalker_coefficients(a_over_b: f64, poisson_ratio: f64) -> KalkerCoefficients {
-    let g = if a_over_b.is_nan() { 1.0 } else { a_over_b };
-    let nu = if poisson_ratio.is_nan() {
-        0.25
-    } else {
-        poisson_ratio.clamp(0.0, 0.5)
-    };
-    let at = locate(g);
+    let (at, nu) = table_point(a_over_b, poisson_ratio);
     KalkerCoefficients {
         c11: coefficient(&C11, at, nu),
         c22: coefficient(&C22, at, nu),
@@ -157,14 +151,20 @@ pub fn kalker_coefficients(a_over_b: f64, poisson_ratio: f64) -> KalkerCoefficie
 /// Kalker's C11, C22, C23 alone (the creep coefficients, without the spin-moment C33), as
 /// [`kalker_coefficients`] computes them.
 pub fn kalker_creep_coefficients(a_over_b: f64, poisson_ratio: f64) -> [f64; 3] {
+    let (at, nu) = table_point(a_over_b, poisson_ratio);
+    [&C11, &C22, &C23].map(|col| coefficient(col, at, nu))
+}
+
+/// Where the (sanitised) ratio falls in the table, and the clamped ν: NaN a/b reads as 1, NaN ν
+/// as 0.25.
+fn table_point(a_over_b: f64, poisson_ratio: f64) -> ((usize, f64, bool), f64) {
     let g = if a_over_b.is_nan() { 1.0 } else { a_over_b };
     let nu = if poisson_ratio.is_nan() {
         0.25
     } else {
         poisson_ratio.clamp(0.0, 0.5)
     };
-    let at = locate(g);
-    [&C11, &C22, &C23].map(|col| coefficient(col, at, nu))
+    (locate(g), nu)
 }
 
 #[cfg(test)]

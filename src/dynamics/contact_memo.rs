@@ -53,6 +53,13 @@ impl<K: PartialEq + Copy, V: Copy> Memo<K, V> {
     pub fn put(&mut self, w: usize, key: K, value: V) {
         self.slots[w] = Some((key, value));
     }
+
+    /// The read side of the protocol (`pinned`: the Jacobian's base point): a non-pinned
+    /// evaluation reuses the entry if it was computed at `key`; the pinned one always computes
+    /// (and is the only one to `put`).
+    pub fn reusable(&self, w: usize, key: &K, pinned: bool) -> Option<&V> {
+        (!pinned && self.matches(w, key)).then(|| self.value(w))
+    }
 }
 
 /// The geometry lookup memo: y_rel → table sample.

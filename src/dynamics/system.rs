@@ -473,14 +473,15 @@ impl<'a> System<'a> {
                 });
             }
             let y_key = y_rel.to_bits();
-            let sol = if !pinned && geometry_memo.matches(w, &y_key) {
-                *geometry_memo.value(w)
-            } else {
-                let sol = table.lookup(y_rel);
-                if pinned {
-                    geometry_memo.put(w, y_key, sol);
+            let sol = match geometry_memo.reusable(w, &y_key, pinned) {
+                Some(sol) => *sol,
+                None => {
+                    let sol = table.lookup(y_rel);
+                    if pinned {
+                        geometry_memo.put(w, y_key, sol);
+                    }
+                    sol
                 }
-                sol
             };
             let (dz_dy, droll_dy) = (sol.dz_dy, sol.droll_dy);
             // Cross-level is the right rail's height minus the left's: it rolls the wheelset negatively.
@@ -592,7 +593,7 @@ impl<'a> System<'a> {
                 loads.inertia_z_n,
                 loads.inertia_roll_nm,
             ]);
-            let reuse = !pinned && force_memo.matches(w, &force_key);
+            let reuse = force_memo.reusable(w, &force_key, pinned).is_some();
             let fresh = (!reuse).then(|| {
                 solve_wheelset(
                     sol,

@@ -478,11 +478,7 @@ impl WearRun {
             .into_par_iter()
             .map(|(w, side, mut acc)| {
                 let mut pw = this.pw.clone();
-                let profile = if side == 0 {
-                    &this.sc.wheels[w].left
-                } else {
-                    &this.sc.wheels[w].right
-                };
+                let profile = this.profile(w, side);
                 for s in &h.samples {
                     for p in s.wheelsets[w].wheels[side].points.iter().flatten() {
                         let lp = LoadedPoint {

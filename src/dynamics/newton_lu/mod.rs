@@ -24,13 +24,15 @@
 //!   Gaussian elimination with those pivots.
 //!
 //! Storage is allocated in `set_sparsity` and when the pattern grows; a factorisation on a
-//! known pattern and every solve allocate nothing.
+//! known pattern (the dense fallback included) and every solve allocate nothing.
 
 use diffsol::{Context, LaError, LaLinearOp, Matrix, MatrixCommon, NalgebraMat, Vector};
 use diffsol_la::error::LinearSolverError;
+use factors::Packed;
 use std::cell::RefCell;
 use symbolic::{FactorPattern, markowitz_order, symbolic};
 
+mod factors;
 mod symbolic;
 
 /// Threshold of the pivot test (see the module doc).
@@ -69,16 +71,12 @@ pub struct NewtonLu {
     fill: Vec<usize>,
     /// The symbolic factors for the static pivots.
     symbolic: FactorPattern,
-    /// The nonzeros of the last factorisation, packed for the solves: L by columns and U by
-    /// rows, as (index, value), starting at `l_start[k]`/`u_start[k]`; U's diagonal apart.
-    l_start: Vec<usize>,
-    l: Vec<(usize, f64)>,
-    /// L again by rows (row i: columns j < i), for the forward solve's dot products.
-    lr_start: Vec<usize>,
-    lr: Vec<(usize, f64)>,
-    u_start: Vec<usize>,
-    u: Vec<(usize, f64)>,
-    diag: Vec<f64>,
+    /// The nonzeros of the last factorisation, packed for the solves.
+    factors: Packed,
+    /// 0, 1, …, n − 1 (the dense fallback packs whole rows and columns).
+    all: Vec<usize>,
+    /// Nonzero columns of the pivot row (the dense fallback's scratch).
+    nz: Vec<usize>,
     /// Solve scratch (the permuted right-hand side).
     y: RefCell<Vec<f64>>,
     /// Whether the last factorisation found a nonzero finite pivot in every column.
@@ -107,13 +105,9 @@ impl NewtonLu {
         self.gather.clear();
         self.fill.clear();
         self.symbolic = FactorPattern::default();
-        self.l_start = vec![0; n + 1];
-        self.lr_start = vec![0; n + 2];
-        self.lr = Vec::with_capacity(n * n);
-        self.u_start = vec![0; n + 1];
-        self.l = Vec::with_capacity(n * n);
-        self.u = Vec::with_capacity(n * n);
-        self.diag = vec![0.0; n];
+        self.factors = Packed::new(n);
+        self.all = (0..n).collect();
+        self.nz = Vec::with_capacity(n);
         self.y = RefCell::new(vec![0.0; n]);
         self.factored = false;
         self.counters = LuCounters::default();
@@ -121,7 +115,7 @@ impl NewtonLu {
 
     /// Nonzeros of L and U (without U's diagonal) of the last factorisation.
     pub fn factor_nonzeros(&self) -> usize {
-        self.l.len() + self.u.len()
+        self.factors.nonzeros()
     }
 
     /// Factorises the n × n column-major matrix `a`.
@@ -138,63 +132,15 @@ impl NewtonLu {
         self.rows.copy_from_slice(&self.order);
         self.factored = self.eliminate_static();
         if self.factored {
-            let sym = std::mem::take(&mut self.symbolic);
-            self.pack(|k| sym.l(k), |k| sym.u(k));
-            self.symbolic = sym;
+            let sym = &self.symbolic;
+            self.factors.pack(n, &self.w, |k| sym.l(k), |k| sym.u(k));
         } else {
             self.counters.pivoting_fallbacks += 1;
             self.factored = self.eliminate_pivoting(a);
             if self.factored {
-                let all: Vec<usize> = (0..self.n).collect();
-                self.pack(|k| &all[k + 1..], |k| &all[k + 1..]);
-            }
-        }
-    }
-
-    /// Packs the nonzeros of the factors in w, visiting L's column k at rows `l_rows(k)` and
-    /// U's row k at columns `u_cols(k)`.
-    fn pack<'p>(
-        &mut self,
-        l_rows: impl Fn(usize) -> &'p [usize],
-        u_cols: impl Fn(usize) -> &'p [usize],
-    ) {
-        let (n, w) = (self.n, &self.w);
-        self.l.clear();
-        self.u.clear();
-        for k in 0..n {
-            self.l_start[k] = self.l.len();
-            self.u_start[k] = self.u.len();
-            for &i in l_rows(k) {
-                let v = w[i * n + k];
-                if v != 0.0 {
-                    self.l.push((i, v));
-                }
-            }
-            for &j in u_cols(k) {
-                let v = w[k * n + j];
-                if v != 0.0 {
-                    self.u.push((j, v));
-                }
-            }
-            self.diag[k] = w[k * n + k];
-        }
-        self.l_start[n] = self.l.len();
-        self.u_start[n] = self.u.len();
-        // L by rows: count, prefix-sum, scatter (columns come out ascending in each row).
-        self.lr_start.iter_mut().for_each(|s| *s = 0);
-        for &(i, _) in &self.l {
-            self.lr_start[i + 2] += 1;
-        }
-        for i in 2..n + 2 {
-            self.lr_start[i] += self.lr_start[i - 1];
-        }
-        self.lr.clear();
-        self.lr.resize(self.l.len(), (0, 0.0));
-        for k in 0..n {
-            for &(i, v) in &self.l[self.l_start[k]..self.l_start[k + 1]] {
-                let at = &mut self.lr_start[i + 1];
-                self.lr[*at] = (k, v);
-                *at += 1;
+                let all = &self.all;
+                self.factors
+                    .pack(n, &self.w, |k| &all[k + 1..], |k| &all[k + 1..]);
             }
         }
     }
@@ -279,7 +225,7 @@ impl NewtonLu {
                 *wij = a[c * n + r];
             }
         }
-        let mut nz: Vec<usize> = Vec::with_capacity(n);
+        let nz = &mut self.nz;
         for k in 0..n {
             let (mut big, mut at) = (0.0f64, k);
             for i in k..n {
@@ -312,7 +258,7 @@ impl NewtonLu {
                 }
                 let l = wi[k] / pivot;
                 wi[k] = l;
-                for &j in &nz {
+                for &j in nz.iter() {
                     wi[j] -= l * row_k[j];
                 }
             }
@@ -322,60 +268,34 @@ impl NewtonLu {
 
     /// Solves A x = b in place: L U z = P b, x = Q z.
     pub fn solve_slice(&self, b: &mut [f64]) -> Result<(), LaError> {
-        if !self.factored {
-            return Err(LinearSolverError::LuSolveFailed.into());
-        }
-        let n = self.n;
-        let mut y = self.y.borrow_mut();
-        for (yi, &r) in y.iter_mut().zip(&self.rows) {
-            *yi = b[r];
-        }
-        for i in 0..n {
-            let mut acc = y[i];
-            for &(j, l) in &self.lr[self.lr_start[i]..self.lr_start[i + 1]] {
-                acc -= l * y[j];
-            }
-            y[i] = acc;
-        }
-        for k in (0..n).rev() {
-            let mut acc = y[k];
-            for &(j, u) in &self.u[self.u_start[k]..self.u_start[k + 1]] {
-                acc -= u * y[j];
-            }
-            y[k] = acc / self.diag[k];
-        }
-        for (&c, &yk) in self.order.iter().zip(y.iter()) {
-            b[c] = yk;
-        }
-        Ok(())
+        self.permuted(b, &self.rows, &self.order, |y| self.factors.solve(y))
     }
 
     /// Solves Aᵀ x = b in place: Uᵀ Lᵀ (Pᵀx) = Qᵀ b.
     pub fn solve_transpose_slice(&self, b: &mut [f64]) -> Result<(), LaError> {
+        self.permuted(b, &self.order, &self.rows, |y| {
+            self.factors.solve_transpose(y)
+        })
+    }
+
+    /// y = b gathered by `from`, `solve` on y, b scattered from y by `to`.
+    fn permuted(
+        &self,
+        b: &mut [f64],
+        from: &[usize],
+        to: &[usize],
+        solve: impl FnOnce(&mut [f64]),
+    ) -> Result<(), LaError> {
         if !self.factored {
             return Err(LinearSolverError::LuSolveFailed.into());
         }
-        let n = self.n;
         let mut y = self.y.borrow_mut();
-        for (yk, &c) in y.iter_mut().zip(&self.order) {
-            *yk = b[c];
+        for (yi, &r) in y.iter_mut().zip(from) {
+            *yi = b[r];
         }
-        for k in 0..n {
-            y[k] /= self.diag[k];
-            let yk = y[k];
-            for &(j, u) in &self.u[self.u_start[k]..self.u_start[k + 1]] {
-                y[j] -= u * yk;
-            }
-        }
-        for k in (0..n).rev() {
-            let mut acc = y[k];
-            for &(i, l) in &self.l[self.l_start[k]..self.l_start[k + 1]] {
-                acc -= l * y[i];
-            }
-            y[k] = acc;
-        }
-        for (&r, &yk) in self.rows.iter().zip(y.iter()) {
-            b[r] = yk;
+        solve(&mut y);
+        for (&c, &yi) in to.iter().zip(y.iter()) {
+            b[c] = yi;
         }
         Ok(())
     }
