@@ -19,5 +19,5 @@ pub mod timed_lu;
 pub mod wheel_rail;
 
 pub use history::{PointSample, Sample, TimeHistory, WheelSample, WheelsetSample};
-pub use simulate::{DynamicsError, RunFailure, RunOptions, RunResult, StepController, simulate};
+pub use simulate::{BdfControl, DynamicsError, RunFailure, RunOptions, RunResult, simulate};
 pub use system::System;

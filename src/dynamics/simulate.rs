@@ -60,44 +60,55 @@ pub const DEFAULT_ATOL: [f64; 3] = [1e-5, 1e-3, 1e-2];
 /// Lenoir force ran 6 % over its bound μ·N (t = 6.43 s of the Y25 reference-line test).
 pub const DEFAULT_ATOL_FRICTION: f64 = 1e-4;
 
-/// The BDF step-size controller. diffsol's controller takes
-/// h_new = h · safety · (1/e_n)^(k_I/(p+1)) · (e_{n−1}/e_n)^(k_P/(p+1)) (e: error norm of the step,
-/// p: order; Gustafsson 1991, Söderlind 2002). The integral controller (k_P = 0) reacts to each
-/// step's error alone and, where the error jumps (stick–slip transitions, flange contact),
-/// alternates rejected and overlong steps; the PI controller's proportional term damps that.
+/// The BDF method's step-size controller and Newton tolerance.
+///
+/// diffsol's controller takes h_new = h · safety · (1/e_n)^(k_I/(p+1)) · (e_{n−1}/e_n)^(k_P/(p+1))
+/// (e: error norm of the step, p: order; Gustafsson 1991, Söderlind 2002). The integral
+/// controller (k_P = 0) reacts to each step's error alone and, where the error jumps
+/// (stick–slip transitions, flange contact), alternates rejected and overlong steps; the
+/// proportional term damps that. Newton's iteration stops when its estimated remaining error
+/// is below `newton_tolerance` × the local error tolerance.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum StepController {
-    /// By the model: [`Self::Y25_PI`] for a vehicle of several bodies, the integral controller
-    /// for a single body.
-    Auto,
-    /// diffsol's default, k_I = 0.5, k_P = 0.
-    Integral,
-    /// Proportional–integral with the given gains.
-    Pi {
-        /// Integral gain k_I.
-        ki: f64,
-        /// Proportional gain k_P.
-        kp: f64,
-    },
+pub struct BdfControl {
+    /// Integral gain k_I.
+    pub ki: f64,
+    /// Proportional gain k_P.
+    pub kp: f64,
+    /// Newton convergence tolerance, as a fraction of the error-test norm.
+    pub newton_tolerance: f64,
 }
 
-impl StepController {
-    /// The multibody default, measured on the Y25 over the reference line at 40 m/s
-    /// (6-member ensembles against a tight Tsit45 reference, notes in the issue): the integral
-    /// controller 20 587 steps with 1 536 rejected and 1 500 Newton failures, 1.00 s; k_I 0.15,
-    /// k_P 0.4: 24 200 steps with 560 rejected and 750 failures, 0.85 s, and the ensemble's total
-    /// T·γ −0.5 % from the reference against −1.0 %. (k_I 0.1: 0.85 s, 26 800 steps;
-    /// Gustafsson's 0.3 / 0.4: 0.91 s; k_I 0.5 with k_P 0.2: no gain.) On the one-body
-    /// wheelset the PI controller took more steps for the same time, so it keeps the integral
-    /// controller and its results.
-    pub const Y25_PI: Self = Self::Pi { ki: 0.15, kp: 0.4 };
+impl BdfControl {
+    /// diffsol's defaults: integral controller k_I = 0.5, Newton tolerance 0.2.
+    pub const INTEGRAL: Self = Self {
+        ki: 0.5,
+        kp: 0.0,
+        newton_tolerance: 0.2,
+    };
 
-    /// The gains (k_I, k_P) for a model of `bodies` bodies.
-    pub fn gains(self, bodies: usize) -> (f64, f64) {
-        match self {
-            Self::Auto if bodies > 1 => Self::Y25_PI.gains(bodies),
-            Self::Auto | Self::Integral => (0.5, 0.0),
-            Self::Pi { ki, kp } => (ki, kp),
+    /// The multibody default, measured on the Y25 over the reference line at 40 m/s with
+    /// 6-member ensembles against a tight Tsit45 reference (notes in the issue):
+    /// - [`Self::INTEGRAL`]: 20 587 steps, 1 536 rejected, 1 500 Newton failures, 1.00 s;
+    ///   total T·γ −1.0 % from the reference, flange-contact fraction 0.0183 (reference 0.0190);
+    /// - k_I 0.15, k_P 0.4: 24 200 steps, 560 rejected, 750 failures, 0.86 s; T·γ −0.6 %,
+    ///   flange 0.0185 (k_I 0.1: the same time in 26 800 steps; Gustafsson's 0.3/0.4: 0.91 s);
+    /// - and Newton tolerance 0.5: 44 k Newton iterations instead of 51 k, 0.79 s; T·γ −0.7 %,
+    ///   flange 0.0183 — within the ensemble's scatter of the above.
+    ///
+    /// On the one-body wheelset the PI controller took more steps for the same time, so it keeps
+    /// [`Self::INTEGRAL`] and its results.
+    pub const MULTIBODY: Self = Self {
+        ki: 0.15,
+        kp: 0.4,
+        newton_tolerance: 0.5,
+    };
+
+    /// The default for a model of `bodies` bodies.
+    pub fn for_bodies(bodies: usize) -> Self {
+        if bodies > 1 {
+            Self::MULTIBODY
+        } else {
+            Self::INTEGRAL
         }
     }
 }
@@ -129,8 +140,8 @@ pub struct RunOptions {
     pub derailment_distance_m: f64,
     /// Record the time of every accepted step in `RunResult::step_times_s` (diagnostics).
     pub record_steps: bool,
-    /// The BDF step-size controller.
-    pub step_controller: StepController,
+    /// The BDF step control (`None`: [`BdfControl::for_bodies`] of the model).
+    pub bdf_control: Option<BdfControl>,
 }
 
 impl Default for RunOptions {
@@ -147,7 +158,7 @@ impl Default for RunOptions {
             atol_friction: DEFAULT_ATOL_FRICTION,
             derailment_distance_m: 2.0,
             record_steps: false,
-            step_controller: StepController::Auto,
+            bdf_control: None,
         }
     }
 }
@@ -411,9 +422,12 @@ pub fn simulate(
     };
     problem.ode_options.max_number_timesteps = usize::MAX / 2;
     problem.ode_options.min_timestep = 1e-9;
-    let (ki, kp) = opts.step_controller.gains(sys.model.bodies.len());
-    problem.ode_options.pi_control_integral = ki;
-    problem.ode_options.pi_control_proportional = kp;
+    let control = opts
+        .bdf_control
+        .unwrap_or_else(|| BdfControl::for_bodies(sys.model.bodies.len()));
+    problem.ode_options.pi_control_integral = control.ki;
+    problem.ode_options.pi_control_proportional = control.kp;
+    problem.ode_options.nonlinear_solver_tolerance = control.newton_tolerance;
     macro_rules! run_with {
         ($solver:expr) => {
             match $solver {
