@@ -64,6 +64,10 @@ pub struct FastsimWorkspace {
     sliding: Vec<bool>,
     a_m: f64,
     b_m: f64,
+    /// Bit patterns of (a, b, p0, N) of the patch whose grid and normalised pressure the
+    /// arrays hold: a call on the same patch (the creep table fills many creepages on one
+    /// patch) skips recomputing them — the same values, not an approximation.
+    patch_key: Option<[u64; 4]>,
 }
 
 impl FastsimWorkspace {
@@ -92,6 +96,7 @@ impl FastsimWorkspace {
             sliding: vec![false; n],
             a_m: 0.0,
             b_m: 0.0,
+            patch_key: None,
         })
     }
     /// Cells per strip (rolling direction).
@@ -206,6 +211,7 @@ impl FastsimWorkspace {
         self.dx_m.fill(0.0);
         self.sliding.fill(false);
         self.a_m = 0.0;
+        self.patch_key = None;
         self.b_m = 0.0;
     }
 }
@@ -271,36 +277,11 @@ pub fn fastsim(
     ws.a_m = a;
     ws.b_m = b;
     let dy = 2.0 * b / ny as f64;
-    let (inv_a2, inv_b2) = (1.0 / (a * a), 1.0 / (b * b));
-
-    // Geometry and raw elliptic pressure, then the normalisation Σ p A = N.
-    let mut load = 0.0;
-    for j in 0..ny {
-        let y = -b + (j as f64 + 0.5) * dy;
-        let aj = a * (1.0 - y * y * inv_b2).max(0.0).sqrt();
-        let dx = 2.0 * aj / nx as f64;
-        ws.dx_m[j] = dx;
-        let row = j * nx..(j + 1) * nx;
-        let (xs, ps) = (&mut ws.x_m[row.clone()], &mut ws.pressure_pa[row.clone()]);
-        let (ys, areas) = (&mut ws.y_m[row.clone()], &mut ws.area_m2[row]);
-        let mut strip_load = 0.0;
-        for i in 0..nx {
-            let x = aj - (i as f64 + 0.5) * dx;
-            let q = 1.0 - x * x * inv_a2 - y * y * inv_b2;
-            let p = patch.p0_pa * q.max(0.0).sqrt();
-            xs[i] = x;
-            ys[i] = y;
-            areas[i] = dx * dy;
-            ps[i] = p;
-            strip_load += p;
-        }
-        load += strip_load * dx * dy;
+    let key = [a, b, patch.p0_pa, patch.normal_load_n].map(f64::to_bits);
+    if ws.patch_key != Some(key) {
+        patch_grid(patch, ws, dy);
+        ws.patch_key = Some(key);
     }
-    let scale = if load > 0.0 {
-        patch.normal_load_n / load
-    } else {
-        0.0
-    };
 
     let (inv_l1, inv_l2, half_inv_l3) = (1.0 / l1, 1.0 / l2, 0.5 / l3);
     let mut f = Forces::default();
@@ -315,8 +296,7 @@ pub fn fastsim(
         let mut x_prev = aj;
         let (mut sx, mut sy, mut sm) = (0.0, 0.0, 0.0);
         for e in row {
-            let pn = ws.pressure_pa[e] * scale;
-            ws.pressure_pa[e] = pn;
+            let pn = ws.pressure_pa[e];
             let x = ws.x_m[e];
             let h = x_prev - x;
             let tx = px - h * wx;
@@ -354,6 +334,42 @@ pub fn fastsim(
     finite("FASTSIM force Fy", f.fy_n)?;
     finite("FASTSIM moment Mz", f.mz_nm)?;
     Ok(f)
+}
+
+/// The grid of `patch` (cell centres, strip lengths, areas) and the elliptic pressure at the
+/// cell centres normalised so that Σ p·A = N (module doc), into the workspace.
+fn patch_grid(patch: &HertzPatch, ws: &mut FastsimWorkspace, dy: f64) {
+    let (a, b) = (patch.a_m, patch.b_m);
+    let (nx, ny) = (ws.nx, ws.ny);
+    let (inv_a2, inv_b2) = (1.0 / (a * a), 1.0 / (b * b));
+    let mut load = 0.0;
+    for j in 0..ny {
+        let y = -b + (j as f64 + 0.5) * dy;
+        let aj = a * (1.0 - y * y * inv_b2).max(0.0).sqrt();
+        let dx = 2.0 * aj / nx as f64;
+        ws.dx_m[j] = dx;
+        let row = j * nx..(j + 1) * nx;
+        let (xs, ps) = (&mut ws.x_m[row.clone()], &mut ws.pressure_pa[row.clone()]);
+        let (ys, areas) = (&mut ws.y_m[row.clone()], &mut ws.area_m2[row]);
+        let mut strip_load = 0.0;
+        for i in 0..nx {
+            let x = aj - (i as f64 + 0.5) * dx;
+            let q = 1.0 - x * x * inv_a2 - y * y * inv_b2;
+            let p = patch.p0_pa * q.max(0.0).sqrt();
+            xs[i] = x;
+            ys[i] = y;
+            areas[i] = dx * dy;
+            ps[i] = p;
+            strip_load += p;
+        }
+        load += strip_load * dx * dy;
+    }
+    let scale = if load > 0.0 {
+        patch.normal_load_n / load
+    } else {
+        0.0
+    };
+    ws.pressure_pa.iter_mut().for_each(|p| *p *= scale);
 }
 
 #[cfg(test)]

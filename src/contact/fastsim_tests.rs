@@ -259,3 +259,57 @@ fn bad_inputs_are_errors_and_zero_load_is_zero_force() {
     assert_eq!(f, Forces::default());
     assert_eq!(ws.slip_area_fraction(), 0.0);
 }
+
+/// A workspace reused across patches and creepages (its grid and pressure are kept while the
+/// patch stays the same) gives bit for bit what a fresh workspace gives, in every output array,
+/// through a sequence that returns to an earlier patch, a zero load and a change of only N.
+#[test]
+fn reused_workspace_gives_a_fresh_workspaces_results_bit_for_bit() {
+    let mat = Material::default();
+    let p1 = tread_patch();
+    let p2 = HertzPatch {
+        a_m: p1.a_m * 1.3,
+        ..p1
+    };
+    let p3 = HertzPatch {
+        normal_load_n: p1.normal_load_n * 0.9,
+        ..p1
+    };
+    let zero = HertzPatch {
+        normal_load_n: 0.0,
+        ..p1
+    };
+    let c = [
+        creep(1e-4, -2e-4, 0.2),
+        creep(3e-3, 1e-3, -1.5),
+        creep(-0.02, 0.0, 4.0),
+    ];
+    let mut reused = FastsimWorkspace::new(12, 9).unwrap();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for (p, cr) in [
+        (p1, c[0]),
+        (p1, c[1]),
+        (p2, c[1]),
+        (p1, c[2]),
+        (zero, c[0]),
+        (p1, c[0]),
+        (p3, c[2]),
+    ] {
+        let mut fresh = FastsimWorkspace::new(12, 9).unwrap();
+        let a = fastsim(&p, &cr, 0.36, &mat, &mut reused).unwrap();
+        let b = fastsim(&p, &cr, 0.36, &mat, &mut fresh).unwrap();
+        assert_eq!(
+            [a.fx_n, a.fy_n, a.mz_nm].map(f64::to_bits),
+            [b.fx_n, b.fy_n, b.mz_nm].map(f64::to_bits)
+        );
+        for (x, y) in [
+            (reused.pressure_pa(), fresh.pressure_pa()),
+            (reused.x_m(), fresh.x_m()),
+            (reused.area_m2(), fresh.area_m2()),
+            (reused.tx_pa(), fresh.tx_pa()),
+            (reused.slip_x(), fresh.slip_x()),
+        ] {
+            assert_eq!(bits(x), bits(y));
+        }
+    }
+}
