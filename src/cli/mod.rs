@@ -61,7 +61,14 @@ enum Command {
 /// Parses the command line, runs the command, reports errors on stderr with a non-zero exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    // FASTSIM's creep table is kept between runs (dynamics::creep_table_cache; results are
+    // bitwise those of a cold table). WHEELWEAR_CACHE_DIR=off disables it.
+    use wheelwear::dynamics::creep_table_cache as cache;
+    cache::set_cache_dir(cache::default_cache_dir());
     let result = run_command(cli.command);
+    if let Err(e) = cache::persist_shared() {
+        eprintln!("warning: the creep-table cache was not saved: {e}");
+    }
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

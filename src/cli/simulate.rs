@@ -69,6 +69,13 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         Ok(r) => (r, None),
         Err(f) => (f.partial, Some(f.error)),
     };
+    let creep_table = sys.contact.table.as_ref().map(|t| {
+        json!({
+            "nodes_computed": t.filled_nodes(),
+            "nodes_from_cache": t.loaded_nodes(),
+            "cache_dir": wheelwear::dynamics::creep_table_cache::cache_dir(),
+        })
+    });
     write_outputs(
         &a.out,
         &result,
@@ -76,6 +83,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         start.elapsed().as_secs_f64(),
         &sc.model.name,
         error.as_ref().map(|e| e.to_string()),
+        creep_table,
     )?;
     if let Some(e) = error {
         anyhow::bail!(
@@ -102,6 +110,7 @@ pub fn write_outputs(
     wall_s: f64,
     vehicle: &str,
     error: Option<String>,
+    creep_table: Option<serde_json::Value>,
 ) -> anyhow::Result<()> {
     r.history.write_csv(&out.join("history.csv"))?;
     let sim_wall = r.timing.total_s.max(1e-9);
@@ -123,6 +132,9 @@ pub fn write_outputs(
         "timing_s": r.timing,
         "solver": r.solver,
         "jacobian_evaluations": r.jacobian_evaluations,
+        // FASTSIM's normalised creep table: nodes computed in this run (≈ 2.5 µs each, inside
+        // the integrator's time) and read from the cache of earlier runs.
+        "creep_table": creep_table,
         "error": error,
     });
     write_json(&out.join("summary.json"), &summary)?;

@@ -100,6 +100,11 @@ pub const RATIO_CLAMP: (f64, f64) = (0.01, 100.0);
 /// Where `ln(a/b)` falls: (row k, weight t) with the value `(1−t)·row[k] + t·row[k+1]`, and
 /// whether it is outside the table (then t extrapolates the end pair in log–log).
 fn locate(a_over_b: f64) -> (usize, f64, bool) {
+    locate_ln(a_over_b).0
+}
+
+/// [`locate`], and ln of the clamped ratio it located.
+fn locate_ln(a_over_b: f64) -> ((usize, f64, bool), f64) {
     let g = a_over_b.clamp(RATIO_CLAMP.0, RATIO_CLAMP.1);
     let x = g.ln();
     let k = match RATIO.iter().position(|&r| r > g) {
@@ -110,7 +115,7 @@ fn locate(a_over_b: f64) -> (usize, f64, bool) {
     .min(RATIO.len() - 2);
     let (x0, x1) = (LN_RATIO[k], LN_RATIO[k + 1]);
     let t = (x - x0) / (x1 - x0);
-    (k, t, !(0.0..=1.0).contains(&t))
+    ((k, t, !(0.0..=1.0).contains(&t)), x)
 }
 
 fn at_ratio(col: &[[f64; 3]; 19], k: usize, t: f64, outside: bool, j: usize) -> f64 {
@@ -151,8 +156,16 @@ pub fn kalker_coefficients(a_over_b: f64, poisson_ratio: f64) -> KalkerCoefficie
 /// Kalker's C11, C22, C23 alone (the creep coefficients, without the spin-moment C33), as
 /// [`kalker_coefficients`] computes them.
 pub fn kalker_creep_coefficients(a_over_b: f64, poisson_ratio: f64) -> [f64; 3] {
-    let (at, nu) = table_point(a_over_b, poisson_ratio);
-    [&C11, &C22, &C23].map(|col| coefficient(col, at, nu))
+    kalker_creep_coefficients_ln(a_over_b, poisson_ratio).0
+}
+
+/// [`kalker_creep_coefficients`], and ln of the ratio as sanitised and clamped to
+/// [`RATIO_CLAMP`]: the logarithm the lookup takes anyway, for a caller that needs it too.
+pub fn kalker_creep_coefficients_ln(a_over_b: f64, poisson_ratio: f64) -> ([f64; 3], f64) {
+    let g = if a_over_b.is_nan() { 1.0 } else { a_over_b };
+    let (_, nu) = table_point(g, poisson_ratio);
+    let (at, ln_g) = locate_ln(g);
+    ([&C11, &C22, &C23].map(|col| coefficient(col, at, nu)), ln_g)
 }
 
 /// Where the (sanitised) ratio falls in the table, and the clamped ν: NaN a/b reads as 1, NaN ν

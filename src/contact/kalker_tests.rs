@@ -98,3 +98,33 @@ fn creep_coefficients_are_the_full_sets() {
         }
     }
 }
+
+/// The variant that also returns ln(a/b) gives the same coefficients bit for bit, and the
+/// logarithm of the ratio as clamped ([0.01, 100]; NaN reads as 1).
+#[test]
+fn creep_coefficients_with_ln_are_the_same_and_the_ln_is_of_the_clamped_ratio() {
+    for g in [
+        0.005,
+        0.01,
+        0.1,
+        0.37,
+        1.0,
+        2.2,
+        9.9,
+        100.0,
+        250.0,
+        f64::NAN,
+    ] {
+        for nu in [0.0, 0.28, 0.5] {
+            let (c, ln_g) = super::kalker_creep_coefficients_ln(g, nu);
+            let direct = super::kalker_creep_coefficients(g, nu);
+            assert_eq!(c.map(f64::to_bits), direct.map(f64::to_bits), "g = {g}");
+            let expect = if g.is_nan() {
+                0.0
+            } else {
+                g.clamp(0.01, 100.0).ln()
+            };
+            assert_eq!(ln_g, expect, "g = {g}");
+        }
+    }
+}

@@ -29,6 +29,9 @@ pub use creepage::{
 pub use error::ContactError;
 pub use fastsim::{FastsimWorkspace, Forces, fastsim};
 pub use hertz::{HertzPatch, PrincipalCurvatures, hertz_patch, normal_load_from_approach};
-pub use kalker::{KalkerCoefficients, kalker_coefficients, kalker_creep_coefficients};
+pub use kalker::{
+    KalkerCoefficients, kalker_coefficients, kalker_creep_coefficients,
+    kalker_creep_coefficients_ln,
+};
 pub use material::Material;
 pub use model::{PolachParams, TangentialModel};

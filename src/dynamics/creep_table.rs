@@ -23,7 +23,7 @@
 
 use crate::contact::{
     ContactError, Creepages, FastsimWorkspace, Forces, HertzPatch, Material, fastsim,
-    kalker_creep_coefficients,
+    kalker_creep_coefficients_ln,
 };
 use std::sync::{Arc, Mutex, OnceLock};
 
@@ -44,6 +44,10 @@ const U_MAX: f64 = 0.96;
 /// Node count in Φ.
 const NP: usize = 2 * NU - 1;
 
+/// The tables shared in the process, by (ν bits, nx, ny).
+type Shared = Mutex<Vec<((u64, usize, usize), Arc<CreepTable>)>>;
+static SHARED: OnceLock<Shared> = OnceLock::new();
+
 /// The normalised FASTSIM table for one Poisson ratio and cell grid.
 #[derive(Debug)]
 pub struct CreepTable {
@@ -55,6 +59,10 @@ pub struct CreepTable {
     fill: Mutex<FastsimWorkspace>,
     /// Nodes filled so far.
     filled: std::sync::atomic::AtomicUsize,
+    /// FASTSIM grid (nx, ny).
+    grid: (usize, usize),
+    /// Nodes read from a cache file.
+    loaded: std::sync::atomic::AtomicUsize,
 }
 
 /// Ellipse ratio of node i.
@@ -91,24 +99,50 @@ fn locate(x: f64, lo: f64, hi: f64, n: usize) -> (usize, f64) {
     (i, t - i as f64)
 }
 
-/// Interval and weight of creepage `c` on the `n` nodes uniform in u over [lo, U_MAX]: the
+/// The creepage of node j of `n` nodes uniform in u over [lo, U_MAX].
+fn c_node(lo: f64, n: usize, j: usize) -> f64 {
+    c_of(lo + (U_MAX - lo) * j as f64 / (n - 1) as f64)
+}
+
+/// The node creepages of X and Y (`.0`, over [0, U_MAX]) and of Φ (`.1`, over [−U_MAX, U_MAX]),
+/// computed once.
+static C_NODES: std::sync::LazyLock<([f64; NU], [f64; NP])> = std::sync::LazyLock::new(|| {
+    (
+        std::array::from_fn(|j| c_node(0.0, NU, j)),
+        std::array::from_fn(|j| c_node(-U_MAX, NP, j)),
+    )
+});
+
+/// Interval and weight of creepage `c` on the nodes `nodes` uniform in u over [lo, U_MAX]: the
 /// interval is found in u, the weight is linear in c itself, so the interpolant is linear in
 /// the creepage between nodes and exact where FASTSIM is (a weight linear in u made the slope
 /// at zero creepage — Kalker's linear coefficients — 1/(1 − u₁) ≈ 5 % too steep).
-fn locate_c(c: f64, lo: f64, n: usize) -> (usize, f64) {
-    let (i, _) = locate(u_of(c), lo, U_MAX, n);
-    let node = |j: usize| c_of(lo + (U_MAX - lo) * j as f64 / (n - 1) as f64);
-    let (c0, c1) = (node(i), node(i + 1));
+fn locate_c(c: f64, lo: f64, nodes: &[f64]) -> (usize, f64) {
+    let (i, _) = locate(u_of(c), lo, U_MAX, nodes.len());
+    let (c0, c1) = (nodes[i], nodes[i + 1]);
     (i, ((c - c0) / (c1 - c0)).clamp(0.0, 1.0))
 }
 
 /// Normalised creepages (X, Y, Φ) and Kalker's ratio g of a patch (module doc).
 fn normalise(patch: &HertzPatch, c: &Creepages, mu: f64, mat: &Material) -> (f64, [f64; 3]) {
+    let (g, _, q) = normalise_ln(patch, c, mu, mat);
+    (g, q)
+}
+
+/// [`normalise`], and ln g clamped to Kalker's [0.01, 100] (for the lookup in g, whose range
+/// lies inside that clamp).
+fn normalise_ln(
+    patch: &HertzPatch,
+    c: &Creepages,
+    mu: f64,
+    mat: &Material,
+) -> (f64, f64, [f64; 3]) {
     let g = patch.a_m / patch.b_m;
-    let [c11, c22, c23] = kalker_creep_coefficients(g, mat.poisson_ratio);
+    let ([c11, c22, c23], ln_g) = kalker_creep_coefficients_ln(g, mat.poisson_ratio);
     let s = mat.shear_modulus_pa() / (mu * patch.p0_pa);
     (
         g,
+        ln_g,
         [
             0.375 * c11 * s * c.xi,
             0.375 * c22 * s * c.eta,
@@ -125,6 +159,8 @@ impl CreepTable {
             values: (0..NG * NU * NU * NP).map(|_| OnceLock::new()).collect(),
             fill: Mutex::new(FastsimWorkspace::new(nx, ny)?),
             filled: std::sync::atomic::AtomicUsize::new(0),
+            grid: (nx, ny),
+            loaded: std::sync::atomic::AtomicUsize::new(0),
         })
     }
 
@@ -159,8 +195,6 @@ impl CreepTable {
             phi_per_m: c_of(U_MAX * (ip as f64 / (NU - 1) as f64 - 1.0)) / unit[2],
         };
         let mut ws = self.fill.lock().unwrap_or_else(|e| e.into_inner());
-        self.filled
-            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         // The node patch and creepages are finite and valid by construction.
         match fastsim(&patch, &creep, mu, &self.mat, &mut ws) {
             Ok(f) => [
@@ -172,17 +206,92 @@ impl CreepTable {
         }
     }
 
-    fn value(&self, ig: usize, ix: usize, iy: usize, ip: usize) -> &[f32; 3] {
-        self.values[((ig * NU + ix) * NU + iy) * NP + ip]
-            .get_or_init(|| self.node_value(ig, ix, iy, ip))
+    /// (ν bits, nx, ny): what identifies the table.
+    pub fn key(&self) -> (u64, usize, usize) {
+        (self.mat.poisson_ratio.to_bits(), self.grid.0, self.grid.1)
     }
 
-    /// The table for (ν, grid), built on first use and shared for the process.
+    /// Every constant a node depends on besides its indices (the cache file's header).
+    pub fn header(&self) -> [u64; 10] {
+        let (nu, nx, ny) = self.key();
+        [
+            nu,
+            nx as u64,
+            ny as u64,
+            NG as u64,
+            NU as u64,
+            NP as u64,
+            G_RANGE.0.to_bits(),
+            G_RANGE.1.to_bits(),
+            U_MAX.to_bits(),
+            C_MAP.to_bits(),
+        ]
+    }
+
+    /// The indices of a flat node index, if inside the table.
+    fn indices(i: usize) -> Option<(usize, usize, usize, usize)> {
+        (i < NG * NU * NU * NP).then(|| {
+            let ip = i % NP;
+            let iy = (i / NP) % NU;
+            let ix = (i / (NP * NU)) % NU;
+            (i / (NP * NU * NU), ix, iy, ip)
+        })
+    }
+
+    /// The filled nodes (flat index, value).
+    pub fn filled_entries(&self) -> Vec<(u32, [f32; 3])> {
+        self.values
+            .iter()
+            .enumerate()
+            .filter_map(|(i, v)| v.get().map(|v| (i as u32, *v)))
+            .collect()
+    }
+
+    /// Node `i` (flat index) computed afresh, without storing it; `None` outside the table.
+    pub fn compute_node(&self, i: usize) -> Option<[f32; 3]> {
+        Self::indices(i).map(|(ig, ix, iy, ip)| self.node_value(ig, ix, iy, ip))
+    }
+
+    /// Stores nodes read back (a node already filled keeps its value, which is the same);
+    /// returns how many were stored.
+    pub fn insert_entries(&self, entries: &[(usize, [f32; 3])]) -> std::io::Result<usize> {
+        if let Some((i, _)) = entries.iter().find(|(i, _)| Self::indices(*i).is_none()) {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!("node {i} is outside the creep table"),
+            ));
+        }
+        let mut n = 0;
+        for (i, v) in entries {
+            if self.values[*i].set(*v).is_ok() {
+                n += 1;
+            }
+        }
+        self.loaded
+            .fetch_add(n, std::sync::atomic::Ordering::Relaxed);
+        Ok(n)
+    }
+
+    /// Nodes read from a cache file.
+    pub fn loaded_nodes(&self) -> usize {
+        self.loaded.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    fn value(&self, ig: usize, ix: usize, iy: usize, ip: usize) -> &[f32; 3] {
+        self.values[((ig * NU + ix) * NU + iy) * NP + ip].get_or_init(|| {
+            self.filled
+                .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            self.node_value(ig, ix, iy, ip)
+        })
+    }
+
+    /// The table for (ν, grid), built on first use and shared for the process; with a cache
+    /// directory set (`creep_table_cache`), its nodes are first read from the cache file (a
+    /// missing, foreign or stale file is ignored: the nodes are then computed as they are
+    /// needed).
     pub fn shared(mat: &Material, nx: usize, ny: usize) -> Result<Arc<Self>, ContactError> {
-        type Cache = Mutex<Vec<((u64, usize, usize), Arc<CreepTable>)>>;
-        static CACHE: OnceLock<Cache> = OnceLock::new();
         let key = (mat.poisson_ratio.to_bits(), nx, ny);
-        let mut cache = CACHE
+        let mut cache = SHARED
             .get_or_init(|| Mutex::new(Vec::new()))
             .lock()
             .unwrap_or_else(|e| e.into_inner());
@@ -190,8 +299,21 @@ impl CreepTable {
             return Ok(t.clone());
         }
         let t = Arc::new(Self::new(mat, nx, ny)?);
+        if let Some(dir) = super::creep_table_cache::cache_dir() {
+            let path = super::creep_table_cache::file_in(&dir, &t);
+            // A cache that cannot be used costs only the fill time.
+            let _ = super::creep_table_cache::load(&t, &path);
+        }
         cache.push((key, t.clone()));
         Ok(t)
+    }
+
+    /// Every table made by [`Self::shared`] so far.
+    pub fn shared_tables() -> Vec<Arc<Self>> {
+        SHARED.get().map_or(Vec::new(), |c| {
+            let c = c.lock().unwrap_or_else(|e| e.into_inner());
+            c.iter().map(|(_, t)| t.clone()).collect()
+        })
     }
 
     /// Creep forces of a patch (same signs and frame as [`fastsim`]); `mat` must carry the
@@ -201,7 +323,7 @@ impl CreepTable {
             return Forces::default();
         }
         debug_assert!(mat.poisson_ratio == self.mat.poisson_ratio);
-        let (g, mut q) = normalise(patch, c, mu, mat);
+        let (g, ln_g, mut q) = normalise_ln(patch, c, mu, mat);
         // Symmetries (module doc): X ≥ 0 by full reversal, then Y ≥ 0 by mirroring.
         let s_all = if q[0] < 0.0 { -1.0 } else { 1.0 };
         q.iter_mut().for_each(|v| *v *= s_all);
@@ -214,11 +336,12 @@ impl CreepTable {
             q.iter_mut().for_each(|v| *v /= over);
         }
         let nodes = &*G_NODES;
-        let (ig, _) = locate(g.ln(), nodes.ln_lo, nodes.ln_hi, NG);
+        let (ig, _) = locate(ln_g, nodes.ln_lo, nodes.ln_hi, NG);
         let wg = ((g - nodes.g[ig]) / (nodes.g[ig + 1] - nodes.g[ig])).clamp(0.0, 1.0);
-        let (ix, wx) = locate_c(q[0], 0.0, NU);
-        let (iy, wy) = locate_c(q[1], 0.0, NU);
-        let (ip, wp) = locate_c(q[2], -U_MAX, NP);
+        let (xy_nodes, p_nodes) = &*C_NODES;
+        let (ix, wx) = locate_c(q[0], 0.0, xy_nodes);
+        let (iy, wy) = locate_c(q[1], 0.0, xy_nodes);
+        let (ip, wp) = locate_c(q[2], -U_MAX, p_nodes);
         let mut out = [0.0; 3];
         for (dg, fg) in [(0, 1.0 - wg), (1, wg)] {
             for (dx, fx) in [(0, 1.0 - wx), (1, wx)] {

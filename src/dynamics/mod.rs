@@ -5,6 +5,7 @@
 pub mod contact_memo;
 pub mod contact_table;
 pub mod creep_table;
+pub mod creep_table_cache;
 pub mod fd_jacobian;
 pub mod history;
 pub mod kinematics;
