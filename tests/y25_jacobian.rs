@@ -84,6 +84,39 @@ fn grouped_jacobian_equals_column_by_column_on_the_y25() {
     }
 }
 
+/// The column groups that reach only a few bodies leave most suspension elements untouched,
+/// and their loads are reused from the base point (`System::rhs_group`): the equality above
+/// holds with that reuse, and here it must be a real saving — on the Y25 (10 elements, 44
+/// groups) more than half of all element evaluations of a Jacobian are reused (measured: 254 of
+/// 440). An element marked clean although a group perturbs one of its bodies would break the
+/// equality above.
+#[test]
+fn y25_column_groups_reuse_most_element_loads() {
+    let sc = scenario("y25.toml");
+    let sys = sc.system(40.0, 950.0).unwrap();
+    let st = Structure::of(sys.model, &sys.layout);
+    let ne = sys.model.elements.len();
+    assert!(ne <= 32);
+    let clean: u32 = (0..st.groups.len())
+        .map(|c| st.clean_elements(c).count_ones())
+        .sum();
+    let total = (st.groups.len() * ne) as u32;
+    assert!(
+        2 * clean > total,
+        "{clean} of {total} element evaluations reused"
+    );
+    for c in 0..st.groups.len() {
+        for &j in &st.groups[c] {
+            // A perturbed friction state's own element is never clean.
+            for (ie, states) in sys.layout.friction.iter().enumerate() {
+                if states.contains(&Some(j)) {
+                    assert_eq!(st.clean_elements(c) >> ie & 1, 0, "group {c}, element {ie}");
+                }
+            }
+        }
+    }
+}
+
 /// The suspended wheelset is one body: no two columns are disjoint, every group is a single
 /// column, and the Jacobian is bitwise the column-by-column one (its results are unchanged).
 #[test]

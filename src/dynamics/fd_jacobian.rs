@@ -33,24 +33,34 @@ pub struct Structure {
     pub groups: Vec<Vec<usize>>,
     /// `owner[c][i]`: the column of group c that reaches row i, or `usize::MAX`.
     owner: Vec<Vec<usize>>,
+    /// `clean[c]`: the elements (bit i: element i) that no column of group c reaches — neither
+    /// a coordinate of a body they attach to nor one of their own friction states — whose loads
+    /// the group's evaluation takes from the base point (`System::rhs_group`); 0 when the
+    /// structure was built from a bare pattern.
+    clean: Vec<u32>,
 }
 
 impl Structure {
     /// Rows reached by each column (sorted), from the model's topology.
-    pub fn pattern(model: &Model, layout: &Layout) -> Vec<Vec<usize>> {
-        let n = layout.n;
-        let nb = model.bodies.len();
-        // States of each body: its coordinates, velocities and (wheelset) spin.
-        let mut body_states: Vec<Vec<usize>> = vec![Vec::new(); nb];
-        for b in 0..nb {
+    /// States of each body: its coordinates, velocities and (wheelset) spin.
+    fn body_states(model: &Model, layout: &Layout) -> Vec<Vec<usize>> {
+        let mut body_states: Vec<Vec<usize>> = vec![Vec::new(); model.bodies.len()];
+        for (b, states) in body_states.iter_mut().enumerate() {
             for i in layout.pos[b].iter().flatten() {
-                body_states[b].push(*i);
-                body_states[b].push(i + layout.nq);
+                states.push(*i);
+                states.push(i + layout.nq);
             }
         }
         for (w, ws) in model.wheelsets.iter().enumerate() {
             body_states[ws.body].push(layout.spin[w]);
         }
+        body_states
+    }
+
+    pub fn pattern(model: &Model, layout: &Layout) -> Vec<Vec<usize>> {
+        let n = layout.n;
+        let nb = model.bodies.len();
+        let body_states = Self::body_states(model, layout);
         let mut neighbours: Vec<Vec<usize>> = (0..nb).map(|b| vec![b]).collect();
         for e in &model.elements {
             if let Attach::Body(a) = e.a {
@@ -113,12 +123,56 @@ impl Structure {
                 owner[c][i] = j;
             }
         }
-        Self { groups, owner }
+        let clean = vec![0; groups.len()];
+        Self {
+            groups,
+            owner,
+            clean,
+        }
     }
 
-    /// The grouping of a model.
+    /// The elements (bit i: element i) group c leaves untouched.
+    pub fn clean_elements(&self, c: usize) -> u32 {
+        self.clean[c]
+    }
+
+    /// The grouping of a model, with the elements each group leaves untouched.
     pub fn of(model: &Model, layout: &Layout) -> Self {
-        Self::from_pattern(&Self::pattern(model, layout))
+        let mut st = Self::from_pattern(&Self::pattern(model, layout));
+        let body_states = Self::body_states(model, layout);
+        let mut body_of = vec![usize::MAX; layout.n];
+        for (b, states) in body_states.iter().enumerate() {
+            for &i in states {
+                body_of[i] = b;
+            }
+        }
+        let mut element_of = vec![usize::MAX; layout.n];
+        for (ie, states) in layout.friction.iter().enumerate() {
+            for &i in states.iter().flatten() {
+                element_of[i] = ie;
+            }
+        }
+        for (c, group) in st.groups.iter().enumerate() {
+            let mut dirty_body = vec![false; model.bodies.len()];
+            let mut dirty_element = vec![false; model.elements.len()];
+            for &j in group {
+                if body_of[j] != usize::MAX {
+                    dirty_body[body_of[j]] = true;
+                }
+                if element_of[j] != usize::MAX {
+                    dirty_element[element_of[j]] = true;
+                }
+            }
+            for (ie, e) in model.elements.iter().enumerate().take(32) {
+                let reached = dirty_element[ie]
+                    || dirty_body[e.b]
+                    || matches!(e.a, Attach::Body(a) if dirty_body[a]);
+                if !reached {
+                    st.clean[c] |= 1 << ie;
+                }
+            }
+        }
+        st
     }
 }
 
@@ -243,7 +297,7 @@ impl FdJacobian {
             for &j in group {
                 self.xp[j] = x[j] + self.step(x, j);
             }
-            sys.rhs(&self.xp, t, &mut self.f1);
+            sys.rhs_group(&self.xp, t, &mut self.f1, st.clean[c]);
             for i in 0..n {
                 let j = st.owner[c][i];
                 if j != usize::MAX {

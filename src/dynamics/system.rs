@@ -16,7 +16,7 @@
 use super::contact_memo::{ForceMemo, GeometryMemo, key};
 use super::contact_table::{ContactTable, DynSample};
 use super::kinematics::WheelsetMotion;
-use super::suspension::{MAX_FRICTION_STATES, element_load, friction_states};
+use super::suspension::{ElementLoad, MAX_FRICTION_STATES, element_load, friction_states};
 use super::wheel_rail::{
     ContactFailure, ContactModel, ContactScratch, WheelResult, WheelsetLoads, solve_wheelset,
 };
@@ -213,6 +213,10 @@ pub struct System<'a> {
     force_memo: RefCell<ForceMemo>,
     /// The current evaluation is the one a Jacobian differences against (see `rhs_pinned`).
     pinned: Cell<bool>,
+    /// Every element's loads in the pinned evaluation, and the elements (bit i: element i) a
+    /// column group's evaluation takes from it (see `rhs_group`).
+    element_memo: RefCell<Vec<ElementLoad>>,
+    clean_elements: Cell<u32>,
     rhs_seconds: Cell<f64>,
     counters: Cell<Counters>,
     failure: RefCell<Option<RhsFailure>>,
@@ -286,6 +290,8 @@ impl<'a> System<'a> {
             geometry_memo: RefCell::new(GeometryMemo::new(n)),
             force_memo: RefCell::new(ForceMemo::new(n)),
             pinned: Cell::new(false),
+            element_memo: RefCell::new(vec![ElementLoad::default(); model.elements.len()]),
+            clean_elements: Cell::new(0),
             rhs_seconds: Cell::new(0.0),
             counters: Cell::new(Counters::default()),
             failure: RefCell::new(None),
@@ -399,6 +405,17 @@ impl<'a> System<'a> {
         self.pinned.set(false);
     }
 
+    /// ẋ = f(t, x) for a column group of the Jacobian: the elements of `clean` (bit i: element
+    /// i; elements ≥ 32 are always evaluated) reach none of the group's perturbed states, so their
+    /// loads are taken from the pinned evaluation at the base point — computed from bitwise the
+    /// same inputs, so the same result as [`Self::rhs`] (as with the contact memo). Must follow a
+    /// [`Self::rhs_pinned`] at the same t, and the clean elements' states must be those of its x.
+    pub fn rhs_group(&self, x: &[f64], t: f64, dx: &mut [f64], clean: u32) {
+        self.clean_elements.set(clean);
+        self.rhs(x, t, dx);
+        self.clean_elements.set(0);
+    }
+
     /// Finite-difference Jacobian–vector product J·v ≈ (f(x + h v) − f(x)) / h.
     pub fn jv(&self, x: &[f64], t: f64, v: &[f64], jv: &mut [f64]) {
         let mut s = self.jv_scratch.borrow_mut();
@@ -502,7 +519,12 @@ impl<'a> System<'a> {
             });
         }
         // Stage 3: suspension forces and the rates of the friction states.
-        let mut friction = [[[0.0; MAX_FRICTION_STATES]; 3]; MAX_ELEMENTS];
+        // The friction elements' forces, for the record only (not zeroed per right-hand side).
+        let mut friction = record
+            .is_some()
+            .then_some([[[0.0; MAX_FRICTION_STATES]; 3]; MAX_ELEMENTS]);
+        let clean = if pinned { 0 } else { self.clean_elements.get() };
+        let mut element_memo = self.element_memo.borrow_mut();
         for (ie, e) in m.elements.iter().enumerate().take(MAX_ELEMENTS) {
             let ta = match e.a {
                 Attach::Ground => None,
@@ -515,13 +537,22 @@ impl<'a> System<'a> {
                 (None, Some(p)) => p,
                 (None, None) => unreachable!("refresh_track looks up every element off a body"),
             };
-            let out = element_load(e, m, ta, &pose, &vel, tp, tpp, v, q);
+            let out = if ie < 32 && clean >> ie & 1 == 1 {
+                element_memo[ie]
+            } else {
+                element_load(e, m, ta, &pose, &vel, tp, tpp, v, q)
+            };
+            if pinned {
+                element_memo[ie] = out;
+            }
             for (j, i) in idx.iter().enumerate() {
                 if let Some(i) = i {
                     dx[*i] = out.state_rate[j];
                 }
             }
-            friction[ie] = [out.friction, out.friction_elastic, out.friction_bound];
+            if let Some(f) = friction.as_mut() {
+                f[ie] = [out.friction, out.friction_elastic, out.friction_bound];
+            }
             apply(&mut gf, m, e.b, e.point_m, out.force_n, out.moment_nm, 1.0);
             if let Some(a) = ta {
                 apply(&mut gf, m, a, e.point_m, out.force_n, out.moment_nm, -1.0);
@@ -629,7 +660,7 @@ impl<'a> System<'a> {
                     // Gyroscopic yaw moment of the spinning wheelset rolling at θ̇.
                     gf[b][4] -= ws.spin_inertia_kg_m2 * spin * vel[b][2];
                     spin_acc[w] /= ws.spin_inertia_kg_m2;
-                    if let Some(rec) = record.as_deref_mut() {
+                    if let (Some(rec), Some(friction)) = (record.as_deref_mut(), &friction) {
                         let pick = |k: usize| {
                             std::array::from_fn(|side| {
                                 self.axleboxes[w][side].map_or([0.0; 3], |ie| friction[ie][k])
