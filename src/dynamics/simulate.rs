@@ -60,7 +60,7 @@ pub const DEFAULT_ATOL: [f64; 3] = [1e-5, 1e-3, 1e-2];
 /// Lenoir force ran 6 % over its bound μ·N (t = 6.43 s of the Y25 reference-line test).
 pub const DEFAULT_ATOL_FRICTION: f64 = 1e-4;
 
-/// The BDF method's step-size controller and Newton tolerance.
+/// The BDF method's step-size controller, Newton tolerance and refresh of the Newton matrix.
 ///
 /// diffsol's controller takes h_new = h · safety · (1/e_n)^(k_I/(p+1)) · (e_{n−1}/e_n)^(k_P/(p+1))
 /// (e: error norm of the step, p: order; Gustafsson 1991, Söderlind 2002). The integral
@@ -76,14 +76,25 @@ pub struct BdfControl {
     pub kp: f64,
     /// Newton convergence tolerance, as a fraction of the error-test norm.
     pub newton_tolerance: f64,
+    /// Steps after which the Newton matrix I − cJ is refactorised at the latest.
+    pub refactor_after_steps: usize,
+    /// Relative change of the step size c = hβ past which it is refactorised.
+    pub refactor_threshold: f64,
+    /// Steps after which the Jacobian J is re-evaluated at the latest (a Newton failure
+    /// re-evaluates it anyway).
+    pub jacobian_after_steps: usize,
 }
 
 impl BdfControl {
-    /// diffsol's defaults: integral controller k_I = 0.5, Newton tolerance 0.2.
+    /// diffsol's defaults: integral controller k_I = 0.5, Newton tolerance 0.2, Newton matrix
+    /// after 20 steps or a 30 % change of c, Jacobian after 50 steps.
     pub const INTEGRAL: Self = Self {
         ki: 0.5,
         kp: 0.0,
         newton_tolerance: 0.2,
+        refactor_after_steps: 20,
+        refactor_threshold: 0.3,
+        jacobian_after_steps: 50,
     };
 
     /// The multibody default, measured on the Y25 over the reference line at 40 m/s with
@@ -93,7 +104,13 @@ impl BdfControl {
     /// - k_I 0.15, k_P 0.4: 24 200 steps, 560 rejected, 750 failures, 0.86 s; T·γ −0.6 %,
     ///   flange 0.0185 (k_I 0.1: the same time in 26 800 steps; Gustafsson's 0.3/0.4: 0.91 s);
     /// - and Newton tolerance 0.5: 44 k Newton iterations instead of 51 k, 0.79 s; T·γ −0.7 %,
-    ///   flange 0.0183 — within the ensemble's scatter of the above.
+    ///   flange 0.0183 — within the ensemble's scatter of the above (1.0: 0.72 s but flange
+    ///   0.0178, 2.6 standard errors low: not taken);
+    /// - and the Newton matrix kept up to 40 steps and a 50 % change of c, the Jacobian up to
+    ///   200 steps: LU set-ups 2 900 → 2 180, Jacobians 690 → 480, 0.75 → 0.71 s (steps
+    ///   +2 %: a few more Newton failures); T·γ −0.5 %, flange 0.0180 — the same accuracy, as
+    ///   it should be: these only decide when the iteration matrix is refreshed, not when the
+    ///   iteration has converged.
     ///
     /// On the one-body wheelset the PI controller took more steps for the same time, so it keeps
     /// [`Self::INTEGRAL`] and its results.
@@ -101,6 +118,9 @@ impl BdfControl {
         ki: 0.15,
         kp: 0.4,
         newton_tolerance: 0.5,
+        refactor_after_steps: 40,
+        refactor_threshold: 0.5,
+        jacobian_after_steps: 200,
     };
 
     /// The default for a model of `bodies` bodies.
@@ -428,6 +448,9 @@ pub fn simulate(
     problem.ode_options.pi_control_integral = control.ki;
     problem.ode_options.pi_control_proportional = control.kp;
     problem.ode_options.nonlinear_solver_tolerance = control.newton_tolerance;
+    problem.ode_options.update_jacobian_after_steps = control.refactor_after_steps;
+    problem.ode_options.threshold_to_update_jacobian = control.refactor_threshold;
+    problem.ode_options.update_rhs_jacobian_after_steps = control.jacobian_after_steps;
     macro_rules! run_with {
         ($solver:expr) => {
             match $solver {
