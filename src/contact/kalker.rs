@@ -107,10 +107,11 @@ fn locate(a_over_b: f64) -> (usize, f64, bool) {
 fn locate_ln(a_over_b: f64) -> ((usize, f64, bool), f64) {
     let g = a_over_b.clamp(RATIO_CLAMP.0, RATIO_CLAMP.1);
     let x = g.ln();
-    let k = match RATIO.iter().position(|&r| r > g) {
-        Some(0) => 0,
-        Some(i) => i - 1,
-        None => RATIO.len() - 2,
+    // The first row above g (RATIO ascends; g is clamped, never NaN), by bisection.
+    let k = match RATIO.partition_point(|&r| r <= g) {
+        0 => 0,
+        i if i == RATIO.len() => RATIO.len() - 2,
+        i => i - 1,
     }
     .min(RATIO.len() - 2);
     let (x0, x1) = (LN_RATIO[k], LN_RATIO[k + 1]);
