@@ -217,6 +217,8 @@ pub struct System<'a> {
     /// column group's evaluation takes from it (see `rhs_group`).
     element_memo: RefCell<Vec<ElementLoad>>,
     clean_elements: Cell<u32>,
+    /// Per wheelset: the wheel–rail results of the current evaluation (solved in place).
+    wheels: RefCell<Vec<[WheelResult; 2]>>,
     rhs_seconds: Cell<f64>,
     counters: Cell<Counters>,
     failure: RefCell<Option<RhsFailure>>,
@@ -292,6 +294,7 @@ impl<'a> System<'a> {
             pinned: Cell::new(false),
             element_memo: RefCell::new(vec![ElementLoad::default(); model.elements.len()]),
             clean_elements: Cell::new(0),
+            wheels: RefCell::new(vec![[WheelResult::empty(); 2]; n]),
             rhs_seconds: Cell::new(0.0),
             counters: Cell::new(Counters::default()),
             failure: RefCell::new(None),
@@ -577,6 +580,7 @@ impl<'a> System<'a> {
         // Stage 4: wheel–rail forces.
         let mut spin_acc = [0.0; MAXB];
         let mut scratch = self.scratch.borrow_mut();
+        let mut wheels_out = self.wheels.borrow_mut();
         for (w, ws) in m.wheelsets.iter().enumerate() {
             let b = ws.body;
             let WheelsetGeo {
@@ -634,17 +638,19 @@ impl<'a> System<'a> {
                     self.static_wheel_load_n[w],
                     &self.contact,
                     &mut scratch[w],
+                    &mut wheels_out[w],
                 )
             });
-            if let (true, Some(Ok(wheels))) = (pinned, &fresh) {
-                force_memo.put(w, force_key, *wheels);
+            if let (true, Some(Ok(()))) = (pinned, &fresh) {
+                force_memo.put(w, force_key, wheels_out[w]);
             }
             let forces = match &fresh {
                 None => {
                     c.contact_reuses += 1;
                     Ok(force_memo.value(w))
                 }
-                Some(Ok(wheels)) => {
+                Some(Ok(())) => {
+                    let wheels = &wheels_out[w];
                     c.contact_patches += wheels.iter().map(|w| w.n as u64).sum::<u64>();
                     Ok(wheels)
                 }

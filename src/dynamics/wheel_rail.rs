@@ -189,7 +189,9 @@ pub fn hertz_load_shares(k: [f64; 2], gaps: [f64; 2], load_n: f64) -> [f64; 2] {
     }
 }
 
-/// Solves the normal loads and creep forces of both wheels of a wheelset.
+/// Solves the normal loads and creep forces of both wheels of a wheelset into `out` (written
+/// in place: the two results are ~1.4 kB, and the right-hand side asks for them at every
+/// evaluation). On an error `out` is unspecified.
 #[allow(clippy::too_many_arguments)]
 pub fn solve_wheelset(
     sol: &DynSample,
@@ -199,7 +201,8 @@ pub fn solve_wheelset(
     static_wheel_load_n: f64,
     cm: &ContactModel,
     scratch: &mut ContactScratch,
-) -> Result<[WheelResult; 2], ContactFailure> {
+    out: &mut [WheelResult; 2],
+) -> Result<(), ContactFailure> {
     let sides = [
         (Wheel::Left, &sol.wheels[0]),
         (Wheel::Right, &sol.wheels[1]),
@@ -314,7 +317,9 @@ pub fn solve_wheelset(
         }
     }
     let n_final = solve2(shares, t_fz, t_mx, lifted_first)?;
-    let mut out = [empty_wheel(), empty_wheel()];
+    for w in out.iter_mut() {
+        w.reset();
+    }
     for (i, (wheel, _)) in sides.iter().enumerate() {
         let w = &mut out[i];
         // A wheel lifted in either pass carries nothing in this evaluation.
@@ -353,19 +358,34 @@ pub fn solve_wheelset(
         w.y_n = -w.force_n[1] * outward;
         w.q_n = w.force_n[2];
     }
-    Ok(out)
+    Ok(())
 }
 
-fn empty_wheel() -> WheelResult {
-    WheelResult {
-        n: 0,
-        points: [None, None],
-        force_n: [0.0; 3],
-        moment_nm: [0.0; 3],
-        axle_torque_nm: 0.0,
-        y_n: 0.0,
-        q_n: 0.0,
-        lifted: false,
+impl WheelResult {
+    /// A wheel without contact points or forces.
+    pub fn empty() -> Self {
+        Self {
+            n: 0,
+            points: [None, None],
+            force_n: [0.0; 3],
+            moment_nm: [0.0; 3],
+            axle_torque_nm: 0.0,
+            y_n: 0.0,
+            q_n: 0.0,
+            lifted: false,
+        }
+    }
+
+    /// Makes this [`Self::empty`].
+    fn reset(&mut self) {
+        self.n = 0;
+        self.points = [None, None];
+        self.force_n = [0.0; 3];
+        self.moment_nm = [0.0; 3];
+        self.axle_torque_nm = 0.0;
+        self.y_n = 0.0;
+        self.q_n = 0.0;
+        self.lifted = false;
     }
 }
 
