@@ -54,13 +54,37 @@ fn simulate_writes_history_summary_and_figures() {
             && header.contains("ws1l_xi")
     );
     assert_eq!(h.lines().count(), 1 + 201, "1 s at 5 ms plus the start");
-    for f in ["lateral", "yaw", "creepages", "normal_loads", "y_over_q"] {
+    for f in [
+        "lateral",
+        "yaw",
+        "creepages",
+        "normal_loads",
+        "y_over_q",
+        "solver_effort",
+    ] {
         assert!(
             dir.path().join(format!("{f}.png")).is_file()
                 && dir.path().join(format!("{f}.svg")).is_file(),
             "{f}"
         );
     }
+    // The solver-effort table's 10 m bins hold every accepted step, Newton failure and
+    // rejected step the summary counts (20 m: two bins, the last step's end time in the second).
+    let e = std::fs::read_to_string(dir.path().join("solver_effort.csv")).unwrap();
+    let mut lines = e.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "s_m,steps,newton_failures,rejected_steps"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() == 2 || rows.len() == 3, "{} bins", rows.len());
+    let sum = |k: usize| rows.iter().map(|r| r[k]).sum::<f64>();
+    assert_eq!(sum(1), s["steps"].as_f64().unwrap());
+    assert_eq!(sum(2), s["solver"]["newton_failures"].as_f64().unwrap());
+    assert_eq!(sum(3), s["solver"]["error_test_failures"].as_f64().unwrap());
+    assert_eq!(rows[0][0], 0.0);
 }
 
 #[test]

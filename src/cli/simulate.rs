@@ -5,7 +5,7 @@ use clap::Args;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use wheelwear::dynamics::{RunOptions, RunResult, TimeHistory, simulate};
-use wheelwear::output::write_json;
+use wheelwear::output::{write_csv, write_json};
 use wheelwear::report::{Figure, Panel, Series, save};
 
 /// Arguments of `wheelwear simulate`.
@@ -60,6 +60,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         initial_lateral_m: a.initial_lateral_mm * 1e-3,
         rtol: a.rtol,
         integrator: wheelwear::dynamics::simulate::Integrator::from_name(&a.integrator)?,
+        // Every step's time, for the solver-effort table and figure (a push per step).
+        record_steps: true,
         ..RunOptions::default()
     };
     let pb = progress_bar(1000, "simulate", a.quiet);
@@ -139,6 +141,64 @@ pub fn write_outputs(
     });
     write_json(&out.join("summary.json"), &summary)?;
     figures(out, &r.history)?;
+    solver_effort(out, r, speed)?;
+    Ok(())
+}
+
+/// Bin length of the solver-effort table (m).
+const EFFORT_BIN_M: f64 = 10.0;
+
+/// Where along the line the integrator works: accepted steps, Newton failures and rejected
+/// steps per 10 m (`solver_effort.csv`, `s_m` the bin's start) and the figure of them with the
+/// curvature beneath. Nothing without a step log (an explicit integrator records one too).
+fn solver_effort(out: &Path, r: &RunResult, speed: f64) -> anyhow::Result<()> {
+    let (Some(last), Some(first)) = (r.step_log.last(), r.history.samples.first()) else {
+        return Ok(());
+    };
+    // The run starts at the first sample's s (t = 0).
+    let s0 = first.s_m - speed * first.t_s;
+    let nbins = ((speed * last.0) / EFFORT_BIN_M).floor() as usize + 1;
+    let mut bins = vec![[0.0f64; 3]; nbins];
+    let mut prev = (0u32, 0u32);
+    for &(t, newton, rejected) in &r.step_log {
+        let b = (((speed * t) / EFFORT_BIN_M).floor() as usize).min(nbins - 1);
+        bins[b][0] += 1.0;
+        bins[b][1] += f64::from(newton.saturating_sub(prev.0));
+        bins[b][2] += f64::from(rejected.saturating_sub(prev.1));
+        prev = (newton, rejected);
+    }
+    let s_of = |b: usize| s0 + b as f64 * EFFORT_BIN_M;
+    write_csv(
+        &out.join("solver_effort.csv"),
+        &["s_m", "steps", "newton_failures", "rejected_steps"],
+        bins.iter()
+            .enumerate()
+            .map(|(b, v)| vec![s_of(b), v[0], v[1], v[2]]),
+    )?;
+    let series = |k: usize, label: &str| {
+        Series::line(
+            label,
+            bins.iter()
+                .enumerate()
+                .map(|(b, v)| (s_of(b) + 0.5 * EFFORT_BIN_M, v[k]))
+                .collect(),
+        )
+    };
+    let s = "distance s (m)";
+    let fig = Figure::new(
+        "Integrator effort along the line (per 10 m)",
+        panel(s, "accepted steps per 10 m", vec![series(0, "steps")]),
+    )
+    .stacked(panel(
+        s,
+        "failures per 10 m",
+        vec![
+            series(1, "Newton failures").colored(1),
+            series(2, "rejected steps (error test)").colored(3),
+        ],
+    ))
+    .stacked(curvature_panel(&r.history));
+    save(&fig, out, "solver_effort")?;
     Ok(())
 }
 
