@@ -150,3 +150,55 @@ fn stability_reports_a_critical_speed_for_a_soft_wheelset() {
         .expect("a critical speed in range");
     assert!(v > 10.0 && v < 120.0, "{v}");
 }
+
+/// `--bifurcation-mm` runs every speed of the scan from every start amplitude: one CSV row per
+/// pair, the figure, and in the summary the lowest hunting speed per amplitude. The soft
+/// wheelset (primary yaw stiffness 0.2 MN/m, as above: linearly unstable from well below
+/// 60 m/s) hunts at 60 m/s from both starts and runs quietly at 10 m/s; amplitudes outside
+/// (0, 20] mm are an error naming the flag.
+#[test]
+fn stability_bifurcation_scans_every_speed_from_every_start() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = wheelwear(&[
+        "stability",
+        "--speeds",
+        "10:60:50",
+        "--linear-only",
+        "--bifurcation-mm",
+        "2,5",
+        "--run-length-m",
+        "200",
+        "--set",
+        "primary.longitudinal_stiffness_n_per_m=2e5",
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(dir.path().join("bifurcation.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "speed_mps,start_mm,tail_peak_to_peak_mm,stopped"
+    );
+    assert_eq!(lines.count(), 4, "2 speeds × 2 starts");
+    assert!(dir.path().join("bifurcation.png").is_file());
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    let b = &s["bifurcation"];
+    assert_eq!(
+        b["lowest_hunting_speed_mps"]["2"].as_f64(),
+        Some(60.0),
+        "{b}"
+    );
+    assert_eq!(
+        b["lowest_hunting_speed_mps"]["5"].as_f64(),
+        Some(60.0),
+        "{b}"
+    );
+    assert_eq!(b["lowest_hunting_speed_any_start_mps"].as_f64(), Some(60.0));
+    let bad = wheelwear(&["stability", "--bifurcation-mm", "0,4", "--out", out]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--bifurcation-mm"));
+}

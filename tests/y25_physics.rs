@@ -169,8 +169,9 @@ fn tail_swing_m(r: &RunResult) -> f64 {
 /// to peak in the last quarter; 0.20 mm with the default BDF, 0.25 with Tsit45 at rtol 1e-7),
 /// while with the shoe friction halved (μ_y, μ_z 0.10 → 0.05; the
 /// x entry is the shoe preload, a geometry ratio, and is kept) the leading bogie settles into a
-/// limit cycle (6.4 mm; 6.6 tight Tsit45): halving μ lowers the nonlinear critical speed (both
-/// decay at 32 m/s). Thresholds 3 mm / 1 mm sit far from both measured values. (The cycle was
+/// limit cycle (6.4 mm; 6.6 tight Tsit45): from this start, halving μ lowers the speed at which
+/// the wagon hunts (both decay at 32 m/s). From other starts it is the other way round: see
+/// the next test. Thresholds 3 mm / 1 mm sit far from both measured values. (The cycle was
 /// missed, 0.1 mm, while the friction states had the spin's absolute tolerance 1e-2 of their
 /// reference load: the integrator's error then exceeded the shoe's friction margin.)
 #[test]
@@ -186,6 +187,45 @@ fn halving_lenoir_mu_brings_a_limit_cycle_at_35_mps() {
     );
     let swing = tail_swing_m(&run(&half, 35.0, 300.0, 5e-3));
     assert!(swing > 3e-3, "no limit cycle with μ halved: {swing}");
+}
+
+/// Peak-to-peak lateral motion of the worst wheelset over the last quarter of a run (m): on a
+/// wagon one bogie may hunt while the other is quiet.
+fn worst_tail_swing_m(r: &RunResult) -> f64 {
+    let h = &r.history.samples;
+    let tail = &h[h.len() * 3 / 4..];
+    (0..tail[0].wheelsets.len()).fold(0.0, |m: f64, w| {
+        let ys = tail.iter().map(|s| s.wheelsets[w].y_m);
+        let (lo, hi) = ys.fold((f64::MAX, f64::MIN), |m, y| (m.0.min(y), m.1.max(y)));
+        m.max(hi - lo)
+    })
+}
+
+/// The opposite case, and its cause. Over starts of 2–8 mm (`wheelwear stability
+/// --bifurcation-mm 2,4,6,8`, 950 m runs) the file's μ hunts from 28 m/s (6 mm start) and, from
+/// 4 and 8 mm too, at 40–46 m/s; with the lateral shoe friction μ_y halved the hunting band
+/// shrinks to 29–38 m/s (6 mm start) and nothing hunts at 40–46 m/s; halving the vertical μ_z
+/// alone changes nothing. At 42 m/s from 4 mm: file μ 10.4 mm peak to peak (the rear bogie),
+/// μ_y halved 0.015 mm. Consistent with the lateral shoe friction acting as a Coulomb damper in
+/// series with the link's lateral stick stiffness k (5 MN/m): per cycle of relative axlebox–frame
+/// amplitude X it
+/// dissipates 4F(X − F/k), nothing while X < F/k, most at F = kX/2 (Den Hartog's friction
+/// damper). The file's F = 0.10 × 84 kN = 8.4 kN sticks up to 1.7 mm; halved (4.2 kN, the
+/// optimum for X ≈ 1.7 mm) it slips from 0.84 mm and damps the small relative motions that
+/// start bogie hunting. Thresholds 3 mm / 1 mm: far from both measured values.
+#[test]
+fn halving_lateral_shoe_friction_removes_the_hunting_at_42_mps() {
+    let base = scenario("y25.toml", "straight-1km.toml", false, &[]);
+    let swing = worst_tail_swing_m(&run(&base, 42.0, 950.0, 4e-3));
+    assert!(swing > 3e-3, "no limit cycle with the file's μ: {swing}");
+    let half_y = scenario(
+        "y25.toml",
+        "straight-1km.toml",
+        false,
+        &["primary.axlebox.lenoir_coefficient=[0.25,0.05,0.10]"],
+    );
+    let swing = worst_tail_swing_m(&run(&half_y, 42.0, 950.0, 4e-3));
+    assert!(swing < 1e-3, "limit cycle with μ_y halved: {swing}");
 }
 
 /// Bogie hunting is held by the side bearers' friction torque: with the earlier side bearers

@@ -7,6 +7,7 @@ mod profile;
 mod scenario_args;
 mod simulate;
 mod stability;
+mod stability_bifurcation;
 mod study;
 mod track;
 mod wear;

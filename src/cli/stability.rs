@@ -1,12 +1,12 @@
 //! `wheelwear stability`: linear and nonlinear critical (hunting) speed on straight track.
 
 use super::scenario_args::{ScenarioArgs, progress_bar};
+use super::stability_bifurcation as bifurcation;
 use anyhow::Context;
 use clap::Args;
 use serde_json::json;
 use std::path::PathBuf;
 use wheelwear::dynamics::stability::{critical_speed, linear_growth_rate};
-use wheelwear::dynamics::{RunOptions, simulate};
 use wheelwear::output::{write_csv, write_json};
 use wheelwear::report::{Figure, Panel, Series, save};
 
@@ -27,6 +27,10 @@ pub struct StabilityArgs {
     /// Length of each nonlinear run (m).
     #[arg(long, default_value_t = 400.0)]
     pub run_length_m: f64,
+    /// Also scan every speed of `--speeds` from each of these start amplitudes (mm, e.g.
+    /// `2,4,6,8`): `bifurcation.csv` and figure, and the lowest hunting speed per amplitude.
+    #[arg(long)]
+    pub bifurcation_mm: Option<String>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -72,6 +76,11 @@ fn straight_like(base: &wheelwear::track::Track) -> anyhow::Result<wheelwear::tr
 pub fn run(a: StabilityArgs) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
     let speeds = parse_speeds(&a.speeds)?;
+    let amplitudes = a
+        .bifurcation_mm
+        .as_deref()
+        .map(bifurcation::parse_amplitudes)
+        .transpose()?;
     let mut sc = a.scenario.scenario(&[])?;
     sc.track = straight_like(&sc.track)?;
     sc.irregularity = None;
@@ -90,25 +99,10 @@ pub fn run(a: StabilityArgs) -> anyhow::Result<()> {
         // wheelset still swings by more than 1 mm peak to peak (on a wagon one bogie may hunt
         // while the other is quiet).
         let sustained = |v: f64| -> anyhow::Result<bool> {
-            let sys = sc.system(v, 0.0)?;
-            let opts = RunOptions {
-                distance_m: a.run_length_m,
-                initial_lateral_m: a.initial_lateral_mm * 1e-3,
-                sample_interval_s: 0.005,
-                ..RunOptions::default()
-            };
-            let r = match simulate(&sys, &opts, &mut |_| {}) {
-                Ok(r) => r,
-                Err(f) => return Ok(!f.partial.history.samples.is_empty()),
-            };
-            let h = &r.history.samples;
-            let tail = &h[h.len() * 3 / 4..];
-            let n = tail.first().map_or(0, |s| s.wheelsets.len());
-            Ok((0..n).any(|w| {
-                let ys = tail.iter().map(|s| s.wheelsets[w].y_m);
-                let (lo, hi) = ys.fold((f64::MAX, f64::MIN), |m, y| (m.0.min(y), m.1.max(y)));
-                hi - lo > 1e-3
-            }))
+            let swing =
+                bifurcation::tail_swing_m(&sc, v, a.initial_lateral_mm * 1e-3, a.run_length_m)?;
+            // A run that stops (flange climb, lift) counts as hunting.
+            Ok(swing.is_none_or(|s| s > bifurcation::HUNTING_PEAK_TO_PEAK_M))
         };
         // Instability need not be monotonic in speed (a friction-damped wagon can hunt in a band
         // and run quietly above it), so the lowest sustaining speed is bracketed by an ascending
@@ -134,6 +128,17 @@ pub fn run(a: StabilityArgs) -> anyhow::Result<()> {
             prev = Some(v);
         }
     }
+    let bifurcation = match &amplitudes {
+        Some(amplitudes) => Some(bifurcation::run(
+            &sc,
+            &speeds,
+            amplitudes,
+            a.run_length_m,
+            &a.out,
+            a.quiet,
+        )?),
+        None => None,
+    };
     write_csv(
         &a.out.join("stability.csv"),
         &["speed_mps", "max_real_part_1_per_s"],
@@ -171,6 +176,7 @@ pub fn run(a: StabilityArgs) -> anyhow::Result<()> {
             "vehicle": sc.model.name,
             "critical_speed_mps": vc,
             "nonlinear_critical_speed_mps": nonlinear,
+            "bifurcation": bifurcation,
             "speeds_mps": [speeds[0], speeds[speeds.len() - 1]],
             "wall_s": start.elapsed().as_secs_f64(),
         }),
