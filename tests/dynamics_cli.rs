@@ -45,6 +45,16 @@ fn simulate_writes_history_summary_and_figures() {
         assert!(s.get(k).is_some(), "summary lacks {k}");
     }
     assert!((s["simulated_s"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+    // The FASTSIM table's nodes were computed here or read from the cache (either way some
+    // were needed), and only computing them takes time.
+    let ct = &s["creep_table"];
+    let (computed, cached) = (
+        ct["nodes_computed"].as_u64().unwrap(),
+        ct["nodes_from_cache"].as_u64().unwrap(),
+    );
+    assert!(computed + cached > 0, "{ct}");
+    let fill_s = ct["fill_s"].as_f64().unwrap();
+    assert!(fill_s >= 0.0 && (computed > 0 || fill_s == 0.0), "{ct}");
     let h = std::fs::read_to_string(dir.path().join("history.csv")).unwrap();
     let header = h.lines().next().unwrap();
     assert!(

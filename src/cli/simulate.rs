@@ -74,6 +74,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let creep_table = sys.contact.table.as_ref().map(|t| {
         json!({
             "nodes_computed": t.filled_nodes(),
+            "fill_s": t.fill_seconds(),
             "nodes_from_cache": t.loaded_nodes(),
             "cache_dir": wheelwear::dynamics::creep_table_cache::cache_dir(),
         })
@@ -134,8 +135,9 @@ pub fn write_outputs(
         "timing_s": r.timing,
         "solver": r.solver,
         "jacobian_evaluations": r.jacobian_evaluations,
-        // FASTSIM's normalised creep table: nodes computed in this run (≈ 2.5 µs each, inside
-        // the integrator's time) and read from the cache of earlier runs.
+        // FASTSIM's normalised creep table: nodes computed in this run (≈ 2 µs each; their
+        // time `fill_s` is inside the integrator's and the right-hand sides') and read from
+        // the cache of earlier runs.
         "creep_table": creep_table,
         "error": error,
     });

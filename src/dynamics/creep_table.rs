@@ -59,6 +59,8 @@ pub struct CreepTable {
     fill: Mutex<FastsimWorkspace>,
     /// Nodes filled so far.
     filled: std::sync::atomic::AtomicUsize,
+    /// Nanoseconds spent computing them.
+    fill_ns: std::sync::atomic::AtomicU64,
     /// FASTSIM grid (nx, ny).
     grid: (usize, usize),
     /// Nodes read from a cache file.
@@ -159,6 +161,7 @@ impl CreepTable {
             values: (0..NG * NU * NU * NP).map(|_| OnceLock::new()).collect(),
             fill: Mutex::new(FastsimWorkspace::new(nx, ny)?),
             filled: std::sync::atomic::AtomicUsize::new(0),
+            fill_ns: std::sync::atomic::AtomicU64::new(0),
             grid: (nx, ny),
             loaded: std::sync::atomic::AtomicUsize::new(0),
         })
@@ -167,6 +170,11 @@ impl CreepTable {
     /// Number of nodes computed so far.
     pub fn filled_nodes(&self) -> usize {
         self.filled.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// Seconds spent computing nodes so far (inside whatever evaluation first needed them).
+    pub fn fill_seconds(&self) -> f64 {
+        self.fill_ns.load(std::sync::atomic::Ordering::Relaxed) as f64 * 1e-9
     }
 
     /// FASTSIM at node (ig, ix, iy, ip): a patch of ratio g (b = 5 mm, N = 50 kN, μ = 0.3; any
@@ -279,9 +287,14 @@ impl CreepTable {
 
     fn value(&self, ig: usize, ix: usize, iy: usize, ip: usize) -> &[f32; 3] {
         self.values[((ig * NU + ix) * NU + iy) * NP + ip].get_or_init(|| {
+            let t0 = std::time::Instant::now();
+            let v = self.node_value(ig, ix, iy, ip);
+            let ns = u64::try_from(t0.elapsed().as_nanos()).unwrap_or(u64::MAX);
             self.filled
                 .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            self.node_value(ig, ix, iy, ip)
+            self.fill_ns
+                .fetch_add(ns, std::sync::atomic::Ordering::Relaxed);
+            v
         })
     }
 
