@@ -250,11 +250,11 @@ fn weak_side_bearers_let_the_bogies_hunt_at_35_mps() {
 /// Curving in the R500 curve (left-hand, 120 mm cant) at 33.3 m/s (120 km/h, the Y25's top service
 /// speed; 219 mm cant deficiency): in the curve body (s 200–440 m) the leading wheelset runs
 /// under-radial (angle of attack α = −ψ in a left-hand curve, positive when the outer wheel's
-/// flange leads) with a larger α than the trailing one (measured +0.51 vs −1.62 mrad with the
+/// flange leads) with a larger α than the trailing one (measured +0.65 vs −1.61 mrad with the
 /// default BDF, +0.95 vs −1.60 with Tsit45 at rtol 1e-7 — α1 is the sensitive one: ws1's mean
-/// position at the flange root, −5.94 vs −6.03 mm, sets it; the clamped guides keep the wheelsets
+/// position at the flange root, −5.97 vs −6.03 mm, sets it; the clamped guides keep the wheelsets
 /// nearly parallel to the frame, 2a/R = 3.6 mrad apart in the rigid limit), and its outer (right)
-/// wheel sits at the flange root: contact angle above 0.3 rad (measured ≥ 0.40, 0.43 tight; the
+/// wheel sits at the flange root: contact angle above 0.3 rad (measured ≥ 0.39, 0.43 tight; the
 /// tread's is below 0.12 rad for |y| < 4.5 mm) and the outer wheel carries the larger Y/Q of the
 /// two wheels of ws1. (With the friction states at the spin's absolute tolerance, 1e-2 of their
 /// reference load, the Lenoir links drifted and ws1 ran over-radial, −0.56 vs −1.46 mrad, off the
@@ -284,10 +284,16 @@ fn r500_leading_wheelset_runs_under_radial_at_the_flange_root() {
 }
 
 /// Tare vs laden in the R500 curve at 25 m/s (left-hand: outer = right wheel): the leading
-/// outer wheel's Y/Q is higher tare (0.259) than laden (0.185) because the guiding forces are
+/// outer wheel's Y/Q is higher tare (0.213) than laden (0.126) because the guiding forces are
 /// set by the suspension's yaw stiffness, the bogie's yaw friction (side bearers, load
 /// independent) and the creep saturation, which do not scale with the load, while Q falls to a
-/// quarter. Required: tare ≥ 1.2 × laden (measured 1.40).
+/// quarter. Required: tare ≥ 1.2 × laden (measured 1.69). The laden value is the sensitive one:
+/// in this steady curve the Lenoir links stick, and a sticking elasto-plastic state has no
+/// restoring term, so the integrator's local errors in it add up over the curve (mean Y/Q over
+/// the run, laden: 0.144 at the default friction tolerance 1e-4 of R, 0.172 at 1e-5, 0.180 at
+/// 1e-6, 0.188 with tight Tsit45; tare 0.237 against 0.276 tight) — the ratio holds at all of
+/// them. On the reference line the irregularities keep the links slipping now and then, and the
+/// default tolerance is within 1 % of the tight ensemble's T·γ (`BdfControl::MULTIBODY`).
 #[test]
 fn tare_leading_outer_wheel_has_higher_y_over_q_than_laden_in_r500() {
     let mean_yq = |file: &str| {
