@@ -287,13 +287,16 @@ fn r500_leading_wheelset_runs_under_radial_at_the_flange_root() {
 /// outer wheel's Y/Q is higher tare (0.213) than laden (0.126) because the guiding forces are
 /// set by the suspension's yaw stiffness, the bogie's yaw friction (side bearers, load
 /// independent) and the creep saturation, which do not scale with the load, while Q falls to a
-/// quarter. Required: tare ≥ 1.2 × laden (measured 1.69). The laden value is the sensitive one:
-/// in this steady curve the Lenoir links stick, and a sticking elasto-plastic state has no
-/// restoring term, so the integrator's local errors in it add up over the curve (mean Y/Q over
-/// the run, laden: 0.144 at the default friction tolerance 1e-4 of R, 0.172 at 1e-5, 0.180 at
-/// 1e-6, 0.188 with tight Tsit45; tare 0.237 against 0.276 tight) — the ratio holds at all of
-/// them. On the reference line the irregularities keep the links slipping now and then, and the
-/// default tolerance is within 1 % of the tight ensemble's T·γ (`BdfControl::MULTIBODY`).
+/// quarter. Required: tare ≥ 1.2 × laden (measured 1.69). The laden value is sensitive to the
+/// integration tolerance (mean Y/Q over the run, laden: 0.144 at the default friction tolerance
+/// 1e-4 of R, 0.172 at 1e-5, 0.180 at 1e-6, 0.188 with tight Tsit45; tare 0.237 against 0.276
+/// tight) — the ratio holds at all of them. In this steady curve the links hold the wheelsets'
+/// yaw at |F|/B ≈ 0.65 with almost no relative velocity w, and the flow rule's slip term
+/// ½(w + √(w² + ε²))|f|ⁿ passes only the part of w along F: integration noise in w, far above
+/// ε = 1e-5 m/s at the default tolerances, is rectified into a slow creep of the sliders that
+/// relaxes the yaw-holding forces (the likely cause; tighter tolerances converge onto the
+/// reference). On the reference line the irregularities keep the links slipping now and then,
+/// and the default is within 1 % of the tight ensemble's T·γ (`BdfControl::MULTIBODY`).
 #[test]
 fn tare_leading_outer_wheel_has_higher_y_over_q_than_laden_in_r500() {
     let mean_yq = |file: &str| {
