@@ -295,7 +295,8 @@ fn r500_leading_wheelset_runs_under_radial_at_the_flange_root() {
 /// ½(w + √(w² + ε²))|f|ⁿ passes only the part of w along F: integration noise in w, far above
 /// ε = 1e-5 m/s at the default tolerances, is rectified into a slow creep of the sliders that
 /// relaxes the yaw-holding forces (the likely cause; tighter tolerances converge onto the
-/// reference). On the reference line the irregularities keep the links slipping now and then,
+/// reference, and so does a sharper knee: with n = 8 the default gives 0.179 against its own
+/// tight 0.193, with n = 12 0.188 against 0.195). On the reference line the irregularities keep the links slipping now and then,
 /// and the default is within 1 % of the tight ensemble's T·γ (`BdfControl::MULTIBODY`).
 #[test]
 fn tare_leading_outer_wheel_has_higher_y_over_q_than_laden_in_r500() {
