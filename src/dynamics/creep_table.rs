@@ -55,8 +55,8 @@ pub struct CreepTable {
     /// `[fx/(μN), fy/(μN), mz/(μNa)]` at node (g, X, Y, Φ), Φ fastest; filled on first use
     /// (f32: 6e-8 relative, far below the interpolation error; halves the 17 MB).
     values: Vec<OnceLock<[f32; 3]>>,
-    /// FASTSIM workspace for filling nodes.
-    fill: Mutex<FastsimWorkspace>,
+    /// FASTSIM workspaces for filling nodes, one per g node.
+    fill: Mutex<Vec<FastsimWorkspace>>,
     /// Nodes filled so far.
     filled: std::sync::atomic::AtomicUsize,
     /// Nanoseconds spent computing them.
@@ -159,7 +159,7 @@ impl CreepTable {
         Ok(Self {
             mat: *mat,
             values: (0..NG * NU * NU * NP).map(|_| OnceLock::new()).collect(),
-            fill: Mutex::new(FastsimWorkspace::new(nx, ny)?),
+            fill: Mutex::new(vec![FastsimWorkspace::new(nx, ny)?; NG]),
             filled: std::sync::atomic::AtomicUsize::new(0),
             fill_ns: std::sync::atomic::AtomicU64::new(0),
             grid: (nx, ny),
@@ -202,9 +202,12 @@ impl CreepTable {
             eta: node(iy) / unit[1],
             phi_per_m: c_of(U_MAX * (ip as f64 / (NU - 1) as f64 - 1.0)) / unit[2],
         };
-        let mut ws = self.fill.lock().unwrap_or_else(|e| e.into_inner());
+        // One workspace per g node: all nodes of a g share the patch, so FASTSIM's grid and
+        // pressure are computed once per g (the same values as afresh).
+        let mut fill = self.fill.lock().unwrap_or_else(|e| e.into_inner());
+        let ws = &mut fill[ig];
         // The node patch and creepages are finite and valid by construction.
-        match fastsim(&patch, &creep, mu, &self.mat, &mut ws) {
+        match fastsim(&patch, &creep, mu, &self.mat, ws) {
             Ok(f) => [
                 (f.fx_n / (mu * n)) as f32,
                 (f.fy_n / (mu * n)) as f32,
