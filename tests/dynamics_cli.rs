@@ -45,6 +45,22 @@ fn simulate_writes_history_summary_and_figures() {
         assert!(s.get(k).is_some(), "summary lacks {k}");
     }
     assert!((s["simulated_s"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+    // The right-hand sides' time by stage: every stage took some time on the sampled
+    // evaluations, and the stages split rhs_s (shares of one total: the sum is rhs_s to
+    // rounding).
+    let t = &s["timing_s"];
+    let stages = &t["rhs_stages"];
+    let names = [
+        "track_s",
+        "kinematics_s",
+        "suspension_s",
+        "wheel_rail_s",
+        "accelerations_s",
+    ];
+    let parts: Vec<f64> = names.iter().map(|k| stages[k].as_f64().unwrap()).collect();
+    assert!(parts.iter().all(|p| *p > 0.0), "{stages}");
+    let rhs_s = t["rhs_s"].as_f64().unwrap();
+    assert!((parts.iter().sum::<f64>() - rhs_s).abs() <= 1e-9 * rhs_s, "{t}");
     // The FASTSIM table's nodes were computed here or read from the cache (either way some
     // were needed), and only computing them takes time.
     let ct = &s["creep_table"];

@@ -260,6 +260,37 @@ pub struct Timing {
     pub jacobian_s: f64,
     /// Of the integrator: factorising and solving the Newton matrix (s).
     pub linear_solver_s: f64,
+    /// The right-hand sides' time by stage (`rhs_s` split by the shares measured on every 16th
+    /// evaluation; the FASTSIM table's fill, when cold, falls in `wheel_rail_s`).
+    pub rhs_stages: RhsStages,
+}
+
+/// The right-hand sides' time by stage (s), in the order they run.
+#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
+pub struct RhsStages {
+    /// Track geometry and irregularity lookups at the evaluation's time.
+    pub track_s: f64,
+    /// Body coordinates and each wheelset's contact-geometry lookup.
+    pub kinematics_s: f64,
+    /// Suspension elements (springs, dampers, friction states), gravity and inertia loads.
+    pub suspension_s: f64,
+    /// Wheel–rail normal loads and creep forces.
+    pub wheel_rail_s: f64,
+    /// Accelerations from the loads.
+    pub accelerations_s: f64,
+}
+
+impl RhsStages {
+    /// `rhs_s` split by the stage shares (in the order of `system::RHS_STAGES`).
+    pub fn split(rhs_s: f64, shares: [f64; 5]) -> Self {
+        Self {
+            track_s: rhs_s * shares[0],
+            kinematics_s: rhs_s * shares[1],
+            suspension_s: rhs_s * shares[2],
+            wheel_rail_s: rhs_s * shares[3],
+            accelerations_s: rhs_s * shares[4],
+        }
+    }
 }
 
 /// The result of a run.
@@ -644,5 +675,6 @@ where
     result.timing.sampling_s = sampling;
     result.timing.integrator_s = integ.elapsed().as_secs_f64() - sampling;
     result.timing.rhs_s = sys.rhs_seconds();
+    result.timing.rhs_stages = RhsStages::split(result.timing.rhs_s, sys.rhs_stage_shares());
     Ok(result)
 }

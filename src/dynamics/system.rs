@@ -119,6 +119,20 @@ pub struct Counters {
     pub contact_reuses: u64,
 }
 
+/// The named stages of a right-hand side evaluation, in order.
+pub const RHS_STAGES: [&str; 5] = [
+    "track",
+    "kinematics",
+    "suspension",
+    "wheel_rail",
+    "accelerations",
+];
+
+/// Every how many evaluations one times its stages (two clock reads per stage on every
+/// evaluation would cost ≈ 2 % of a 5.6 µs right-hand side; a sample of one in 16 gives the
+/// shares to well under a percent over a run's tens of thousands of evaluations).
+const STAGE_SAMPLE_EVERY: u64 = 16;
+
 /// Per-wheelset contact geometry of one evaluation (stage 2), used in stage 4.
 struct WheelsetGeo {
     /// The table sample at y_rel.
@@ -220,6 +234,8 @@ pub struct System<'a> {
     /// Per wheelset: the wheel–rail results of the current evaluation (solved in place).
     wheels: RefCell<Vec<[WheelResult; 2]>>,
     rhs_seconds: Cell<f64>,
+    /// Seconds per stage (`RHS_STAGES`) summed over the evaluations that time their stages.
+    stage_seconds: Cell<[f64; RHS_STAGES.len()]>,
     counters: Cell<Counters>,
     failure: RefCell<Option<RhsFailure>>,
 }
@@ -296,6 +312,7 @@ impl<'a> System<'a> {
             clean_elements: Cell::new(0),
             wheels: RefCell::new(vec![[WheelResult::empty(); 2]; n]),
             rhs_seconds: Cell::new(0.0),
+            stage_seconds: Cell::new([0.0; RHS_STAGES.len()]),
             counters: Cell::new(Counters::default()),
             failure: RefCell::new(None),
         })
@@ -399,6 +416,18 @@ impl<'a> System<'a> {
         self.rhs_seconds.get()
     }
 
+    /// The share of each stage of [`RHS_STAGES`] in the integrator's evaluations' time,
+    /// measured on every 16th evaluation (recording's not included; zeros before any was timed).
+    pub fn rhs_stage_shares(&self) -> [f64; RHS_STAGES.len()] {
+        let s = self.stage_seconds.get();
+        let total: f64 = s.iter().sum();
+        if total > 0.0 {
+            s.map(|x| x / total)
+        } else {
+            [0.0; RHS_STAGES.len()]
+        }
+    }
+
     /// ẋ = f(t, x) for the point a Jacobian is differenced about: its per-wheelset contact is
     /// kept in the memo's pinned entries, so every column group that leaves a wheelset's
     /// contact arguments unchanged reuses it (`contact_memo`). Same result as [`Self::rhs`].
@@ -450,6 +479,19 @@ impl<'a> System<'a> {
     ) {
         let mut c = self.counters.get();
         c.rhs_evaluations += 1;
+        // Stage clock: on a sampled evaluation, `lap!(k)` books the time since the last lap.
+        let timed = record.is_none() && c.rhs_evaluations.is_multiple_of(STAGE_SAMPLE_EVERY);
+        let mut stage_t = timed.then(Instant::now);
+        let mut stages = [0.0; RHS_STAGES.len()];
+        macro_rules! lap {
+            ($k:expr) => {
+                if let Some(t0) = stage_t {
+                    let now = Instant::now();
+                    stages[$k] = (now - t0).as_secs_f64();
+                    stage_t = Some(now);
+                }
+            };
+        }
         let m = self.model;
         let l = &self.layout;
         let v = self.speed_mps;
@@ -458,6 +500,7 @@ impl<'a> System<'a> {
         // Stage 1–2: track and body kinematics. Fixed-size stack arrays.
         const MAXB: usize = MAX_BODIES;
         self.refresh_track(t);
+        lap!(0);
         let at = self.at_t.borrow();
         let tp = &at.body[..];
         let mut pose = [[0.0; NDOF]; MAXB];
@@ -521,6 +564,7 @@ impl<'a> System<'a> {
                 y_rel,
             });
         }
+        lap!(1);
         // Stage 3: suspension forces and the rates of the friction states.
         // The friction elements' forces, for the record only (not zeroed per right-hand side).
         let mut friction = record
@@ -577,6 +621,7 @@ impl<'a> System<'a> {
             gf[b][1] -= cl.mass_kg * (g * cphi + v * v * k * sphi);
             gf[b][2] -= (cl.height_m - m.bodies[b].height_m) * fy;
         }
+        lap!(2);
         // Stage 4: wheel–rail forces.
         let mut spin_acc = [0.0; MAXB];
         let mut scratch = self.scratch.borrow_mut();
@@ -692,6 +737,7 @@ impl<'a> System<'a> {
                 }),
             }
         }
+        lap!(3);
         // Stage 5: accelerations.
         for (b, body) in m.bodies.iter().enumerate().take(nb) {
             for d in 0..NDOF {
@@ -715,6 +761,16 @@ impl<'a> System<'a> {
                     *d = 0.0
                 }
             });
+        }
+        if let Some(t0) = stage_t {
+            stages[4] = t0.elapsed().as_secs_f64();
+        }
+        if timed {
+            let mut sum = self.stage_seconds.get();
+            for (a, b) in sum.iter_mut().zip(stages) {
+                *a += b;
+            }
+            self.stage_seconds.set(sum);
         }
         self.counters.set(c);
     }
