@@ -60,7 +60,10 @@ fn simulate_writes_history_summary_and_figures() {
     let parts: Vec<f64> = names.iter().map(|k| stages[k].as_f64().unwrap()).collect();
     assert!(parts.iter().all(|p| *p > 0.0), "{stages}");
     let rhs_s = t["rhs_s"].as_f64().unwrap();
-    assert!((parts.iter().sum::<f64>() - rhs_s).abs() <= 1e-9 * rhs_s, "{t}");
+    assert!(
+        (parts.iter().sum::<f64>() - rhs_s).abs() <= 1e-9 * rhs_s,
+        "{t}"
+    );
     // The FASTSIM table's nodes were computed here or read from the cache (either way some
     // were needed), and only computing them takes time.
     let ct = &s["creep_table"];

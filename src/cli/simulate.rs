@@ -102,6 +102,22 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         result.simulated_s / result.timing.total_s,
         a.out.display()
     );
+    let t = &result.timing;
+    let pct = |x: f64| 100.0 * x / t.rhs_s.max(1e-12);
+    println!(
+        "  where the time went: right-hand sides {:.2} s (wheel-rail {:.0} %, suspension {:.0} %, \
+         kinematics {:.0} %; Jacobians {:.2} s of it), linear solver {:.2} s, samples {:.2} s; \
+         {} steps, {} Newton failures",
+        t.rhs_s,
+        pct(t.rhs_stages.wheel_rail_s),
+        pct(t.rhs_stages.suspension_s),
+        pct(t.rhs_stages.kinematics_s),
+        t.jacobian_s,
+        t.linear_solver_s,
+        t.sampling_s,
+        result.steps,
+        result.solver.newton_failures
+    );
     Ok(())
 }
 
