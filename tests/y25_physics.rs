@@ -158,10 +158,7 @@ fn linear_stability_in_stick_is_above_40_mps_and_independent_of_mu() {
 
 /// Peak-to-peak lateral motion of wheelset 1 over the last quarter of a run (m).
 fn tail_swing_m(r: &RunResult) -> f64 {
-    let h = &r.history.samples;
-    let ys = h[h.len() * 3 / 4..].iter().map(|s| s.wheelsets[0].y_m);
-    let (lo, hi) = ys.fold((f64::MAX, f64::MIN), |m, y| (m.0.min(y), m.1.max(y)));
-    hi - lo
+    r.history.tail_peak_to_peak_y_m(0)
 }
 
 /// The shoe friction damps the large-amplitude motion: started 5 mm off centre at 35 m/s on
@@ -192,13 +189,7 @@ fn halving_lenoir_mu_brings_a_limit_cycle_at_35_mps() {
 /// Peak-to-peak lateral motion of the worst wheelset over the last quarter of a run (m): on a
 /// wagon one bogie may hunt while the other is quiet.
 fn worst_tail_swing_m(r: &RunResult) -> f64 {
-    let h = &r.history.samples;
-    let tail = &h[h.len() * 3 / 4..];
-    (0..tail[0].wheelsets.len()).fold(0.0, |m: f64, w| {
-        let ys = tail.iter().map(|s| s.wheelsets[w].y_m);
-        let (lo, hi) = ys.fold((f64::MAX, f64::MIN), |m, y| (m.0.min(y), m.1.max(y)));
-        m.max(hi - lo)
-    })
+    r.history.worst_tail_peak_to_peak_y_m()
 }
 
 /// The opposite case, and its cause. Over starts of 2–8 mm (`wheelwear stability

@@ -42,16 +42,7 @@ pub fn tail_swing_m(
         Err(f) if f.partial.history.samples.is_empty() => anyhow::bail!("{}", f.error),
         Err(_) => return Ok(None),
     };
-    let h = &r.history.samples;
-    let tail = &h[h.len() * 3 / 4..];
-    let n = tail.first().map_or(0, |s| s.wheelsets.len());
-    Ok(Some((0..n).fold(0.0, |m: f64, w| {
-        let (lo, hi) = tail
-            .iter()
-            .map(|s| s.wheelsets[w].y_m)
-            .fold((f64::MAX, f64::MIN), |m, y| (m.0.min(y), m.1.max(y)));
-        m.max(hi - lo)
-    })))
+    Ok(Some(r.history.worst_tail_peak_to_peak_y_m()))
 }
 
 /// Parses `2,4,6` (mm, each in (0, 20]).

@@ -116,6 +116,19 @@ pub struct HertzPatch {
 }
 
 impl HertzPatch {
+    /// The patch of semi-axes a × b carrying N under Hertz's elliptic pressure,
+    /// p0 = 3N/(2πab), with no approach set: for the tangential problem alone (FASTSIM needs
+    /// only a, b, p0 and N).
+    pub fn on_ellipse(a_m: f64, b_m: f64, normal_load_n: f64) -> Self {
+        Self {
+            a_m,
+            b_m,
+            p0_pa: 3.0 * normal_load_n / (2.0 * PI * a_m * b_m),
+            approach_m: 0.0,
+            normal_load_n,
+        }
+    }
+
     /// Geometric mean semi-axis c = √(ab) (m).
     pub fn c_m(&self) -> f64 {
         (self.a_m * self.b_m).sqrt()

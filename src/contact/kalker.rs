@@ -98,12 +98,8 @@ static LN_RATIO: std::sync::LazyLock<[f64; 19]> = std::sync::LazyLock::new(|| RA
 pub const RATIO_CLAMP: (f64, f64) = (0.01, 100.0);
 
 /// Where `ln(a/b)` falls: (row k, weight t) with the value `(1−t)·row[k] + t·row[k+1]`, and
-/// whether it is outside the table (then t extrapolates the end pair in log–log).
-fn locate(a_over_b: f64) -> (usize, f64, bool) {
-    locate_ln(a_over_b).0
-}
-
-/// [`locate`], and ln of the clamped ratio it located.
+/// whether it is outside the table (then t extrapolates the end pair in log–log); and ln of the
+/// clamped ratio.
 fn locate_ln(a_over_b: f64) -> ((usize, f64, bool), f64) {
     let g = a_over_b.clamp(RATIO_CLAMP.0, RATIO_CLAMP.1);
     let x = g.ln();
@@ -163,22 +159,27 @@ pub fn kalker_creep_coefficients(a_over_b: f64, poisson_ratio: f64) -> [f64; 3] 
 /// [`kalker_creep_coefficients`], and ln of the ratio as sanitised and clamped to
 /// [`RATIO_CLAMP`]: the logarithm the lookup takes anyway, for a caller that needs it too.
 pub fn kalker_creep_coefficients_ln(a_over_b: f64, poisson_ratio: f64) -> ([f64; 3], f64) {
-    let g = if a_over_b.is_nan() { 1.0 } else { a_over_b };
-    let (_, nu) = table_point(g, poisson_ratio);
-    let (at, ln_g) = locate_ln(g);
+    let (at, ln_g, nu) = table_point_ln(a_over_b, poisson_ratio);
     ([&C11, &C22, &C23].map(|col| coefficient(col, at, nu)), ln_g)
 }
 
 /// Where the (sanitised) ratio falls in the table, and the clamped ν: NaN a/b reads as 1, NaN ν
 /// as 0.25.
 fn table_point(a_over_b: f64, poisson_ratio: f64) -> ((usize, f64, bool), f64) {
+    let (at, _, nu) = table_point_ln(a_over_b, poisson_ratio);
+    (at, nu)
+}
+
+/// [`table_point`], and ln of the clamped ratio it located.
+fn table_point_ln(a_over_b: f64, poisson_ratio: f64) -> ((usize, f64, bool), f64, f64) {
     let g = if a_over_b.is_nan() { 1.0 } else { a_over_b };
     let nu = if poisson_ratio.is_nan() {
         0.25
     } else {
         poisson_ratio.clamp(0.0, 0.5)
     };
-    (locate(g), nu)
+    let (at, ln_g) = locate_ln(g);
+    (at, ln_g, nu)
 }
 
 #[cfg(test)]

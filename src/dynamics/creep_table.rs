@@ -183,13 +183,7 @@ impl CreepTable {
         let (b, n, mu) = (5e-3, 50e3, 0.3);
         let g = g_node(ig);
         let a = g * b;
-        let patch = HertzPatch {
-            a_m: a,
-            b_m: b,
-            p0_pa: 3.0 * n / (2.0 * std::f64::consts::PI * a * b),
-            approach_m: 0.0,
-            normal_load_n: n,
-        };
+        let patch = HertzPatch::on_ellipse(a, b, n);
         let one = Creepages {
             xi: 1.0,
             eta: 1.0,

@@ -3,8 +3,8 @@
 //!
 //! Every node is a pure function of its indices, the Poisson ratio and the FASTSIM grid, so a
 //! node read back is bitwise the node a fresh process would compute: a run with a warm cache
-//! gives bit for bit the result of a cold one, only without the ≈ 2.5 µs of FASTSIM per new node
-//! (the Y25 reference lap fills ≈ 32 000 nodes, ≈ 0.08 s, a tenth of the lap).
+//! gives bit for bit the result of a cold one, only without the ≈ 1.9 µs of FASTSIM per new node
+//! (the Y25 reference lap fills ≈ 32 600 nodes, ≈ 0.06 s, a tenth of the lap).
 //!
 //! A cache file can only be stale if the code that computes nodes changed. The header holds
 //! every constant of the grid; on loading, nodes spread over the file (every 97th, at least 16)
@@ -173,14 +173,7 @@ mod tests {
         let mut out = Vec::new();
         for (g, n) in [(0.4, 40e3), (1.3, 90e3), (6.0, 20e3), (22.0, 60e3)] {
             let b = 4e-3;
-            let a = g * b;
-            let p = HertzPatch {
-                a_m: a,
-                b_m: b,
-                p0_pa: 3.0 * n / (2.0 * std::f64::consts::PI * a * b),
-                approach_m: 0.0,
-                normal_load_n: n,
-            };
+            let p = HertzPatch::on_ellipse(g * b, b, n);
             for (xi, eta, phi) in [(1e-4, -2e-4, 0.1), (-2e-3, 1e-3, -1.0), (0.02, 0.01, 5.0)] {
                 let c = Creepages {
                     xi,

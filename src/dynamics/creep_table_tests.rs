@@ -6,13 +6,7 @@ fn steel() -> Material {
 }
 
 fn patch(a: f64, b: f64, n: f64) -> HertzPatch {
-    HertzPatch {
-        a_m: a,
-        b_m: b,
-        p0_pa: 3.0 * n / (2.0 * std::f64::consts::PI * a * b),
-        approach_m: 0.0,
-        normal_load_n: n,
-    }
+    HertzPatch::on_ellipse(a, b, n)
 }
 
 fn table() -> Arc<CreepTable> {

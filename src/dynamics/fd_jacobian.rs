@@ -41,7 +41,6 @@ pub struct Structure {
 }
 
 impl Structure {
-    /// Rows reached by each column (sorted), from the model's topology.
     /// States of each body: its coordinates, velocities and (wheelset) spin.
     fn body_states(model: &Model, layout: &Layout) -> Vec<Vec<usize>> {
         let mut body_states: Vec<Vec<usize>> = vec![Vec::new(); model.bodies.len()];
@@ -57,6 +56,7 @@ impl Structure {
         body_states
     }
 
+    /// Rows reached by each column (sorted), from the model's topology.
     pub fn pattern(model: &Model, layout: &Layout) -> Vec<Vec<usize>> {
         let n = layout.n;
         let nb = model.bodies.len();
@@ -163,7 +163,8 @@ impl Structure {
                     dirty_element[element_of[j]] = true;
                 }
             }
-            for (ie, e) in model.elements.iter().enumerate().take(32) {
+            // A mask bit per element; elements beyond its width are always evaluated.
+            for (ie, e) in model.elements.iter().enumerate().take(u32::BITS as usize) {
                 let reached = dirty_element[ie]
                     || dirty_body[e.b]
                     || matches!(e.a, Attach::Body(a) if dirty_body[a]);

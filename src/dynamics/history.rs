@@ -315,6 +315,26 @@ impl TimeHistory {
             .fold(0.0, f64::max)
     }
 
+    /// Peak-to-peak lateral displacement of wheelset `w` over the last quarter of the samples
+    /// (m): what is left of a motion once its start has died out (a limit cycle keeps it).
+    pub fn tail_peak_to_peak_y_m(&self, w: usize) -> f64 {
+        let tail = &self.samples[self.samples.len() * 3 / 4..];
+        let (lo, hi) = tail
+            .iter()
+            .map(|s| s.wheelsets[w].y_m)
+            .fold((f64::MAX, f64::MIN), |m, y| (m.0.min(y), m.1.max(y)));
+        if tail.is_empty() { 0.0 } else { hi - lo }
+    }
+
+    /// [`Self::tail_peak_to_peak_y_m`] of the wheelset that swings most (on a wagon one bogie
+    /// may hunt while the other is quiet).
+    pub fn worst_tail_peak_to_peak_y_m(&self) -> f64 {
+        let n = self.samples.first().map_or(0, |s| s.wheelsets.len());
+        (0..n)
+            .map(|w| self.tail_peak_to_peak_y_m(w))
+            .fold(0.0, f64::max)
+    }
+
     /// Fraction of wheel-samples in flange contact.
     pub fn flange_contact_fraction(&self) -> f64 {
         let (mut n, mut f) = (0usize, 0usize);

@@ -158,7 +158,7 @@ pub struct RunOptions {
     /// Distance over which Nadal's limit must be exceeded to count as flange climb, and over
     /// which a wheel may stay lifted (Q = 0) before the run stops (m).
     pub derailment_distance_m: f64,
-    /// Record the time of every accepted step in `RunResult::step_times_s` (diagnostics).
+    /// Record every accepted step in `RunResult::step_log` (the solver-effort table, diagnostics).
     pub record_steps: bool,
     /// The BDF step control (`None`: [`BdfControl::for_bodies`] of the model).
     pub bdf_control: Option<BdfControl>,
@@ -281,8 +281,8 @@ pub struct RhsStages {
 }
 
 impl RhsStages {
-    /// `rhs_s` split by the stage shares (in the order of `system::RHS_STAGES`).
-    pub fn split(rhs_s: f64, shares: [f64; 5]) -> Self {
+    /// `rhs_s` split by the stage shares (in the order of the fields).
+    pub fn split(rhs_s: f64, shares: [f64; super::system::RHS_STAGES]) -> Self {
         Self {
             track_s: rhs_s * shares[0],
             kinematics_s: rhs_s * shares[1],

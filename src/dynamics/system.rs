@@ -119,14 +119,9 @@ pub struct Counters {
     pub contact_reuses: u64,
 }
 
-/// The named stages of a right-hand side evaluation, in order.
-pub const RHS_STAGES: [&str; 5] = [
-    "track",
-    "kinematics",
-    "suspension",
-    "wheel_rail",
-    "accelerations",
-];
+/// Number of timed stages of a right-hand side evaluation: track, kinematics, suspension,
+/// wheel–rail, accelerations, in this order (the fields of `simulate::RhsStages`).
+pub const RHS_STAGES: usize = 5;
 
 /// Every how many evaluations one times its stages (two clock reads per stage on every
 /// evaluation would cost ≈ 2 % of a 5.6 µs right-hand side; a sample of one in 16 gives the
@@ -235,7 +230,7 @@ pub struct System<'a> {
     wheels: RefCell<Vec<[WheelResult; 2]>>,
     rhs_seconds: Cell<f64>,
     /// Seconds per stage (`RHS_STAGES`) summed over the evaluations that time their stages.
-    stage_seconds: Cell<[f64; RHS_STAGES.len()]>,
+    stage_seconds: Cell<[f64; RHS_STAGES]>,
     counters: Cell<Counters>,
     failure: RefCell<Option<RhsFailure>>,
 }
@@ -312,7 +307,7 @@ impl<'a> System<'a> {
             clean_elements: Cell::new(0),
             wheels: RefCell::new(vec![[WheelResult::empty(); 2]; n]),
             rhs_seconds: Cell::new(0.0),
-            stage_seconds: Cell::new([0.0; RHS_STAGES.len()]),
+            stage_seconds: Cell::new([0.0; RHS_STAGES]),
             counters: Cell::new(Counters::default()),
             failure: RefCell::new(None),
         })
@@ -416,15 +411,15 @@ impl<'a> System<'a> {
         self.rhs_seconds.get()
     }
 
-    /// The share of each stage of [`RHS_STAGES`] in the integrator's evaluations' time,
+    /// The share of each stage ([`RHS_STAGES`]) in the integrator's evaluations' time,
     /// measured on every 16th evaluation (recording's not included; zeros before any was timed).
-    pub fn rhs_stage_shares(&self) -> [f64; RHS_STAGES.len()] {
+    pub fn rhs_stage_shares(&self) -> [f64; RHS_STAGES] {
         let s = self.stage_seconds.get();
         let total: f64 = s.iter().sum();
         if total > 0.0 {
             s.map(|x| x / total)
         } else {
-            [0.0; RHS_STAGES.len()]
+            [0.0; RHS_STAGES]
         }
     }
 
@@ -482,7 +477,7 @@ impl<'a> System<'a> {
         // Stage clock: on a sampled evaluation, `lap!(k)` books the time since the last lap.
         let timed = record.is_none() && c.rhs_evaluations.is_multiple_of(STAGE_SAMPLE_EVERY);
         let mut stage_t = timed.then(Instant::now);
-        let mut stages = [0.0; RHS_STAGES.len()];
+        let mut stages = [0.0; RHS_STAGES];
         macro_rules! lap {
             ($k:expr) => {
                 if let Some(t0) = stage_t {
@@ -584,7 +579,7 @@ impl<'a> System<'a> {
                 (None, Some(p)) => p,
                 (None, None) => unreachable!("refresh_track looks up every element off a body"),
             };
-            let out = if ie < 32 && clean >> ie & 1 == 1 {
+            let out = if ie < u32::BITS as usize && clean >> ie & 1 == 1 {
                 element_memo[ie]
             } else {
                 element_load(e, m, ta, &pose, &vel, tp, tpp, v, q)

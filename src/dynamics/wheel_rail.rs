@@ -378,14 +378,7 @@ impl WheelResult {
 
     /// Makes this [`Self::empty`].
     fn reset(&mut self) {
-        self.n = 0;
-        self.points = [None, None];
-        self.force_n = [0.0; 3];
-        self.moment_nm = [0.0; 3];
-        self.axle_torque_nm = 0.0;
-        self.y_n = 0.0;
-        self.q_n = 0.0;
-        self.lifted = false;
+        *self = Self::empty();
     }
 }
 
