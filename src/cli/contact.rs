@@ -189,6 +189,9 @@ pub fn summary(a: &ContactArgs, s: &ContactSolution) -> Value {
         "force_over_mu_n": s.forces.fx_n.hypot(s.forces.fy_n) / (a.mu * p.normal_load_n),
         "slip_area_fraction": s.ws.slip_area_fraction(),
         "friction_power_per_speed_n": s.ws.friction_work_n(),
+        "creep_force_work_n": -(s.fastsim_forces.fx_n * s.creep.xi
+            + s.fastsim_forces.fy_n * s.creep.eta
+            + s.fastsim_forces.mz_nm * s.creep.phi_per_m),
         "grid_nx": s.ws.nx(),
         "grid_ny": s.ws.ny(),
         "element_map_model": "fastsim",

@@ -8,9 +8,31 @@
 //! `p_x(x) = −(a_j − x)(ξ/L1 − φy/L3)`, `p_y(x) = −(a_j − x)η/L2 − (a_j² − x²)φ/(2L3)`, which the
 //! strip integration reproduces exactly between nodes. Where |p| would exceed the bound
 //! `μ·p_n(x, y)`, `p_n = p0·√(1 − x²/a² − y²/b²)`, the element slides: the traction is set to the
-//! bound along the trial traction (opposite to the slip) and the local slip
-//! `s = L_w·(p − p_trial)/h` is recorded (h the step; L_w Kalker's creepage-weighted flexibility
-//! `(|ξ|L1 + |η|L2 + c|φ|L3)/√(ξ² + η² + c²φ²)`, so full slip returns the rigid slip).
+//! bound along the trial traction (opposite to the slip).
+//!
+//! **Slip and dissipation consistent with the tractions (SPEC §3.3, work identity).** The three
+//! flexibilities are kept for the tractions: they make the creep forces exact in Kalker's linear
+//! limit for ξ, η and φ at once, which no single flexibility can. But they admit no single
+//! displacement field under spin (the spin terms use L3 in both components), so no local slip
+//! `s = w − ∂u/∂x` derived from them satisfies the energy balance — CONTACT's own FASTSIM
+//! dissipates 25.1 N against 21.9 N of creep-force work at φ = 0.5 /m — and the single
+//! creepage-weighted flexibility applied to the slip alone (this module's earlier choice)
+//! inflated the work 25–60 % with combined creepage or spin, growing with the grid. So the slip
+//! work is taken from the energy balance itself, strip by strip: in steady rolling the work done
+//! on strip j per metre rolled, `D_j = −∫ p·w dx` with the rigid slip `w = (ξ − φy, η + φx)`,
+//! is dissipated in that strip (the elastic term `∫ p·∂u/∂x dx = [½L|p|²]` vanishes because
+//! the traction is zero at both edges). Summed over the strips this is exactly
+//! `−(Fx·ξ + Fy·η + Mz·φ)` on the grid's own forces. Where the strip dissipates follows
+//! FASTSIM's slip map: each sliding cell takes a share proportional to its slip power from the
+//! step, `s = L_w·(p − p_trial)/h` (h the step; L_w Kalker's creepage-weighted flexibility
+//! `(|ξ|L1 + |η|L2 + c|φ|L3)/√(ξ² + η² + c²φ²)`, so full slip returns the rigid slip), and the
+//! trailing cell also takes the release of its remaining traction, `½·L_w·|p_last|²` per unit
+//! width: the traction must fall to zero at the trailing edge, inside the cell, by slip. A
+//! small slip zone that no cell resolves is therefore not lost (its work sits on the trailing
+//! cell), and the patch's wear does not jump when a cell tips into slip (its share starts at
+//! zero). The scaled slips are what [`FastsimWorkspace::slip_x`] / `slip_y` return;
+//! `Σ |p|·|s|·A` ([`FastsimWorkspace::friction_work_n`]) is the strip balance summed (strips
+//! whose balance comes out negative under strong spin are clamped to zero work).
 //!
 //! Grid: `ny` strips of equal width `2b/ny` across the lateral direction and `nx` cells of equal
 //! length `2a_j/nx` along each strip; tractions, pressure and slip are evaluated at cell centres
@@ -32,6 +54,7 @@ use super::error::{ContactError, finite};
 use super::hertz::HertzPatch;
 use super::kalker::kalker_coefficients;
 use super::material::Material;
+use std::ops::Range;
 
 /// Largest cell count per direction accepted by [`FastsimWorkspace::new`].
 pub const MAX_GRID: usize = 2000;
@@ -155,17 +178,23 @@ impl FastsimWorkspace {
     pub fn ty_pa(&self) -> &[f64] {
         &self.ty_pa
     }
-    /// Longitudinal local slip (slip velocity / V), 0 in adhesion.
+    /// Longitudinal local slip (slip velocity / V): nonzero on the sliding cells and on each
+    /// strip's trailing cell (its edge release, module doc), 0 elsewhere.
     pub fn slip_x(&self) -> &[f64] {
         &self.slip_x
     }
-    /// Lateral local slip (slip velocity / V), 0 in adhesion.
+    /// Lateral local slip (slip velocity / V), nonzero where [`Self::slip_x`] is.
     pub fn slip_y(&self) -> &[f64] {
         &self.slip_y
     }
-    /// Sliding flag per element.
+    /// Sliding flag per element: FASTSIM's slip/adhesion map (the traction at the bound).
     pub fn sliding(&self) -> &[bool] {
         &self.sliding
+    }
+    /// Whether element e dissipates (nonzero slip): the sliding cells and the trailing cells
+    /// that release their strip's remaining traction.
+    pub fn dissipates(&self, e: usize) -> bool {
+        self.slip_x[e] != 0.0 || self.slip_y[e] != 0.0
     }
     /// Magnitude of the local slip of element e (dimensionless).
     pub fn slip(&self, e: usize) -> f64 {
@@ -187,7 +216,8 @@ impl FastsimWorkspace {
             .sum();
         s / total
     }
-    /// Frictional power density integrated: Σ t·s·A (N, i.e. W per m/s of V); ≥ 0 in magnitude.
+    /// Frictional work per metre rolled, Σ |t|·|s|·A (N, i.e. W per m/s of V), ≥ 0: the
+    /// strips' energy balance, `−(Fx·ξ + Fy·η + Mz·φ)` on this grid (module doc).
     pub fn friction_work_n(&self) -> f64 {
         (0..self.len())
             .map(|e| {
@@ -292,10 +322,14 @@ pub fn fastsim(
         let aj = dx * nx as f64 / 2.0;
         let wx = xi * inv_l1 - 2.0 * phi * y * half_inv_l3; // −d p_x/dx in adhesion
         let wy = eta * inv_l2;
+        let rigid_x = xi - phi * y; // rigid slip, x component (the y one is η + φx)
         let (mut px, mut py) = (0.0_f64, 0.0_f64);
         let mut x_prev = aj;
         let (mut sx, mut sy, mut sm) = (0.0, 0.0, 0.0);
-        for e in row {
+        // Strip energy balance (module doc): `work` = −Σ t·w_rigid, `shape` = Σ −t·s of the
+        // sliding cells as FASTSIM's step gives them (both per unit area, summed over cells).
+        let (mut work, mut shape) = (0.0, 0.0);
+        for e in row.clone() {
             let pn = ws.pressure_pa[e];
             let x = ws.x_m[e];
             let h = x_prev - x;
@@ -309,8 +343,10 @@ pub fn fastsim(
                 py = ty * f_scale;
                 let k_slip = lw / h;
                 ws.sliding[e] = true;
-                ws.slip_x[e] = k_slip * (px - tx);
-                ws.slip_y[e] = k_slip * (py - ty);
+                let (slx, sly) = (k_slip * (px - tx), k_slip * (py - ty));
+                ws.slip_x[e] = slx;
+                ws.slip_y[e] = sly;
+                shape -= px * slx + py * sly;
             } else {
                 px = tx;
                 py = ty;
@@ -323,8 +359,14 @@ pub fn fastsim(
             sx += px;
             sy += py;
             sm += x * py - y * px;
+            work -= px * rigid_x + py * (eta + phi * x);
             x_prev = x;
         }
+        // The trailing cell's traction still has to fall to zero at the edge x = −a_j: its
+        // elastic energy ½·L_w·|t|² per unit width is released there by slip.
+        let t_last2 = px * px + py * py;
+        let release = 0.5 * lw * t_last2 / dx;
+        distribute_strip_work(ws, row, work.max(0.0), shape, release, t_last2);
         let da = dx * dy;
         f.fx_n += sx * da;
         f.fy_n += sy * da;
@@ -334,6 +376,39 @@ pub fn fastsim(
     finite("FASTSIM force Fy", f.fy_n)?;
     finite("FASTSIM moment Mz", f.mz_nm)?;
     Ok(f)
+}
+
+/// Scales strip `row`'s slips so that its frictional power Σ −t·s equals its energy balance
+/// `work` (both per unit area, summed over the strip's cells; module doc). The shape is
+/// FASTSIM's own: each sliding cell keeps its share of the strip's slip power `shape`, and the
+/// trailing cell also takes the edge release `release` along −t (its traction, of squared
+/// magnitude `t_last2`). Without any weight (all tractions zero) there is nothing to dissipate.
+fn distribute_strip_work(
+    ws: &mut FastsimWorkspace,
+    row: Range<usize>,
+    work: f64,
+    shape: f64,
+    release: f64,
+    t_last2: f64,
+) {
+    let weights = shape + release;
+    if weights <= 0.0 {
+        return;
+    }
+    let scale = work / weights;
+    let last = row.end - 1;
+    for e in row {
+        if ws.sliding[e] {
+            ws.slip_x[e] *= scale;
+            ws.slip_y[e] *= scale;
+        }
+    }
+    if release > 0.0 {
+        let t = t_last2.sqrt();
+        let extra = scale * release / (t * t);
+        ws.slip_x[last] -= extra * ws.tx_pa[last];
+        ws.slip_y[last] -= extra * ws.ty_pa[last];
+    }
 }
 
 /// The grid of `patch` (cell centres, strip lengths, areas) and the elliptic pressure at the
@@ -375,3 +450,7 @@ fn patch_grid(patch: &HertzPatch, ws: &mut FastsimWorkspace, dy: f64) {
 #[cfg(test)]
 #[path = "fastsim_tests.rs"]
 mod tests;
+
+#[cfg(test)]
+#[path = "fastsim_work_tests.rs"]
+mod work_tests;

@@ -1,6 +1,7 @@
 //! From one solved contact patch to wear on the wheel (and rail) profile (SPEC §4.2).
 //!
-//! Per sliding element e of the FASTSIM map (adhesion elements do not wear):
+//! Per dissipating element e of the FASTSIM map (the slip region, and each strip's trailing
+//! cell with its edge release — `contact::fastsim`'s module doc; adhesion does not wear):
 //! `x_e = (Tγ/A)_e = |t_e|·|γ_e|` (traction Pa × 1e-6 → N/mm², γ dimensionless),
 //! `W_e = rate(x_e)·A_e` (mg per metre rolled; A_e in mm²); elements with |γ| > 0.1 are counted
 //! as type III (outside the law's validated range). Strip i (lateral position y_i in the contact
@@ -54,9 +55,9 @@ pub struct RailPlacement {
 pub struct PatchWear {
     /// Mass removed (mg; wheel: over the distance rolled; rail: per metre of rail × passages).
     pub mass_mg: f64,
-    /// Sliding elements with |γ| > 0.1 (type III, outside the law's range).
+    /// Dissipating elements with |γ| > 0.1 (type III, outside the law's range).
     pub type3_elements: usize,
-    /// Sliding elements (the slip region).
+    /// Dissipating elements (the slip region and the strips' trailing cells).
     pub sliding_elements: usize,
 }
 
@@ -75,9 +76,10 @@ pub struct ElementWear {
     pub type3: bool,
 }
 
-/// Wear of element e of a solved FASTSIM map at vehicle speed V (m/s); zero in adhesion.
+/// Wear of element e of a solved FASTSIM map at vehicle speed V (m/s); zero where the element
+/// does not dissipate (adhesion; the trailing cell of a strip dissipates its edge release).
 pub fn element_wear(ws: &FastsimWorkspace, e: usize, law: &WearLaw, speed_mps: f64) -> ElementWear {
-    if !ws.sliding()[e] {
+    if !ws.dissipates(e) {
         return ElementWear::default();
     }
     // √(a² + b²) rather than hypot: no overflow risk at these magnitudes, several times faster.

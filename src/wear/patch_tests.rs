@@ -7,11 +7,11 @@ fn s1002() -> Profile {
 }
 
 /// Σ_e W_e (mg per metre rolled) computed independently of the accumulator: T = |t|·A,
-/// x = T·|γ|/A in N/mm² (A in mm²), W = (K1 x + K2 x²)·A over sliding elements only.
+/// x = T·|γ|/A in N/mm² (A in mm²), W = (K1 x + K2 x²)·A over dissipating elements only.
 fn hand_mass_rate(ws: &FastsimWorkspace) -> f64 {
     let (k1, k2) = (4.8044e-3, 7.8071e-5);
     (0..ws.len())
-        .filter(|&e| ws.sliding()[e])
+        .filter(|&e| ws.dissipates(e))
         .map(|e| {
             let a_mm2 = ws.area_m2()[e] * 1e6;
             let t_n = ws.tx_pa()[e].hypot(ws.ty_pa()[e]) * ws.area_m2()[e];
@@ -45,7 +45,7 @@ fn hand_computed_element_reproduces_the_law() {
     let expect = (4.8044e-3 * x + 7.8071e-5 * x * x) * a_mm2;
     assert!((w.mass_mg_per_m - expect).abs() <= 1e-13 * expect);
     // Adhesion elements contribute nothing.
-    let stuck = (0..ws.len()).find(|&e| !ws.sliding()[e]).unwrap();
+    let stuck = (0..ws.len()).find(|&e| !ws.dissipates(e)).unwrap();
     assert_eq!(element_wear(&ws, stuck, &law, 40.0), ElementWear::default());
 }
 
@@ -187,13 +187,16 @@ fn lateral_direction_mirrors_the_wear() {
     }
 }
 
-/// Full adhesion (creepage far below the saturation level): no element slides, so no wear —
-/// exactly zero everywhere, though the traction is not zero.
+/// Nearly full adhesion (creepage far below saturation, no cell at the traction bound): the
+/// creep force still does work, −Fx·ξ, and steady rolling dissipates it in the slip zone at
+/// the trailing edge, which no cell resolves (SPEC §3.3). So the patch wears, and in the law's
+/// linear range its mass per metre is K1 × that work: W = Σ(K1·x + K2·x²)·A with Σ x·A = the
+/// work (N), and K2·x/K1 < 1e-3 here (x ≈ 0.02 N/mm²). Zero creepage gives exactly nothing.
 #[test]
-fn full_adhesion_removes_nothing() {
+fn nearly_full_adhesion_wears_by_its_creep_force_work() {
     let p = s1002();
     let mut ws = FastsimWorkspace::new(20, 20).unwrap();
-    let creep = Creepages {
+    let mut creep = Creepages {
         xi: 1e-5,
         eta: 0.0,
         phi_per_m: 0.0,
@@ -201,16 +204,30 @@ fn full_adhesion_removes_nothing() {
     let (patch, place) = solved_patch(&p, 0.0, 1e5, creep, &mut ws);
     assert!(
         ws.sliding().iter().all(|s| !s),
-        "precondition: full adhesion"
+        "precondition: no cell at the bound"
     );
-    assert!(ws.tx_pa().iter().any(|&t| t != 0.0));
+    let mat = crate::contact::Material::default();
+    let f = crate::contact::fastsim(&patch, &creep, 0.36, &mat, &mut ws).unwrap();
+    let work_n = -f.fx_n * creep.xi;
+    let mut acc = WearAccumulator::new(&p, 1e-4).unwrap();
+    let w = acc
+        .add_patch(&ws, &patch, &place, &WearLaw::seed(), 1.0)
+        .unwrap();
+    let expect = 4.8044e-3 * work_n;
+    assert!(
+        (w.mass_mg - expect).abs() < 1e-3 * expect,
+        "{} mg vs K1·work {expect} mg",
+        w.mass_mg
+    );
+    assert_eq!(w.sliding_elements, ws.ny(), "one trailing cell per strip");
+    creep.xi = 0.0;
+    let (patch, place) = solved_patch(&p, 0.0, 1e5, creep, &mut ws);
     let mut acc = WearAccumulator::new(&p, 1e-4).unwrap();
     let w = acc
         .add_patch(&ws, &patch, &place, &WearLaw::seed(), 1e3)
         .unwrap();
     assert_eq!(w, PatchWear::default());
     assert!(acc.depth_m().iter().all(|&d| d == 0.0));
-    assert_eq!(acc.mass_mg(), 0.0);
 }
 
 /// Tread and flange patches accumulate into one accumulator additively; scale and clear act
@@ -298,4 +315,51 @@ fn rail_accumulator_conserves_mass_per_passage() {
         (from_depth - expect).abs() <= 1e-9 * expect,
         "{from_depth} vs {expect}"
     );
+}
+
+/// The mass a patch removes per metre must not depend on the grid (issue 18): between 20×20
+/// and 80×80 it changes by less than 3 % for CONTACT's eight steady-rolling cases (the patch of
+/// `tests/data/contact_exact_steady_rolling.csv`). The linear part of the law integrates the
+/// strips' energy balance, itself a midpoint sum of smooth tractions (O(n⁻¹·⁵) at the elliptic
+/// edge); the quadratic part depends on how concentrated the slip power is, which the grid
+/// resolves — 3 % is the issue's bound. A small slip zone still wears (case 1: ξ = 1e-4).
+#[test]
+fn patch_mass_loss_converges_with_the_grid() {
+    use crate::contact::{Material, PrincipalCurvatures, fastsim, hertz_patch};
+    let curv = PrincipalCurvatures::from_geometry(0.46, 0.0, f64::INFINITY, 0.3).unwrap();
+    let mat = Material::default();
+    let patch = hertz_patch(1e5, &curv, &mat).unwrap();
+    let law = WearLaw::seed();
+    let cases = [
+        (1e-4, 0.0, 0.0),
+        (1e-3, 0.0, 0.0),
+        (3e-3, 0.0, 0.0),
+        (0.0, 1e-3, 0.0),
+        (3e-3, 1e-3, 0.0),
+        (1e-3, -1e-3, 0.3),
+        (0.0, 0.0, 0.5),
+        (2e-3, 0.0, 1.0),
+    ];
+    for (k, (xi, eta, phi)) in cases.into_iter().enumerate() {
+        let creep = Creepages {
+            xi,
+            eta,
+            phi_per_m: phi,
+        };
+        let mass = |n: usize| {
+            let mut ws = FastsimWorkspace::new(n, n).unwrap();
+            fastsim(&patch, &creep, 0.36, &mat, &mut ws).unwrap();
+            (0..ws.len())
+                .map(|e| element_wear(&ws, e, &law, 40.0).mass_mg_per_m)
+                .sum::<f64>()
+        };
+        let (m20, m80) = (mass(20), mass(80));
+        let change = (m20 - m80).abs() / m80;
+        eprintln!(
+            "case {}: {m20:.4e} mg/m at 20×20, {m80:.4e} at 80×80 ({:+.2} %)",
+            k + 1,
+            100.0 * (m20 / m80 - 1.0)
+        );
+        assert!(m20 > 0.0 && change < 0.03, "case {}: {m20} vs {m80}", k + 1);
+    }
 }
