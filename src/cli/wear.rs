@@ -1,7 +1,8 @@
 //! `wheelwear wear`: long-distance wheel wear (SPEC §7) by one of six strategies, with
 //! checkpoints after every profile update, `--resume`, a progress bar, and the results in
-//! `--out DIR`: summary.json, wear_left/right.csv, profile_left/right.csv, evolution.csv and
-//! figures (wear depth, new versus worn profiles, evolution, class populations).
+//! `--out DIR`: summary.json, wear_left/right.csv, profile_left/right.csv, evolution.csv,
+//! sections.csv, lateral.csv and figures (wear depth, new versus worn profiles, evolution, Tγ
+//! along the lap, the lap's lateral displacement with the class boundaries and class shares).
 //!
 //! Settings come from `--config FILE` (TOML, the flag names with `_`, unknown keys are errors)
 //! overridden by flags. With no option at all it runs the built-in default case and says so.
@@ -92,6 +93,12 @@ pub struct Settings {
     #[arg(long)]
     #[serde(default)]
     pub past_limits: bool,
+    /// How the reported depth is measured: normal (to the initial profile, default) or vertical
+    /// (z_worn − z_new at the same y, the seed's convention). Only max_depth_mm, wear_*.csv and
+    /// the wear-depth figure change; the run itself (profiles, limits, steps) does not.
+    #[arg(long, value_name = "normal|vertical")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth: Option<String>,
 }
 
 impl Settings {
@@ -126,6 +133,7 @@ impl Settings {
             wear_law: self.wear_law.or(base.wear_law),
             smoothing_mm: self.smoothing_mm.or(base.smoothing_mm),
             past_limits: self.past_limits || base.past_limits,
+            depth: self.depth.or(base.depth),
         }
     }
 }
@@ -246,6 +254,7 @@ pub(crate) fn options(s: &Settings, track_length_m: f64) -> anyhow::Result<Longt
         ..LongtermOptions::default()
     };
     o.validate()?;
+    depth_convention(s)?;
     Ok(o)
 }
 
@@ -490,13 +499,25 @@ fn write_results(
         "session_wall_s": session_s,
         "settings": settings,
     });
-    wheelwear::longterm::write_results(out, run, extra)?;
-    figures(out, run)?;
+    let depth = depth_convention(settings)?;
+    wheelwear::longterm::write_results_as(out, run, extra, depth)?;
+    figures(out, run, depth)?;
     Ok(())
 }
 
-fn figures(out: &Path, run: &WearRun) -> anyhow::Result<()> {
-    use wheelwear::longterm::wear_depth;
+/// The `--depth` convention (normal by default).
+fn depth_convention(s: &Settings) -> anyhow::Result<wheelwear::longterm::DepthConvention> {
+    s.depth.as_deref().map_or(Ok(Default::default()), |d| {
+        wheelwear::longterm::DepthConvention::from_name(d).map_err(anyhow::Error::msg)
+    })
+}
+
+fn figures(
+    out: &Path,
+    run: &WearRun,
+    convention: wheelwear::longterm::DepthConvention,
+) -> anyhow::Result<()> {
+    use wheelwear::longterm::wear_depth_as;
     use wheelwear::report::{Figure, Panel, Series, Style, save};
     let sc = run.scenario();
     let st = run.state();
@@ -511,11 +532,11 @@ fn figures(out: &Path, run: &WearRun) -> anyhow::Result<()> {
     };
     let mut depth = Panel::new(
         "wheel profile y (mm), flange at negative y",
-        "wear depth (mm)",
+        &format!("wear depth, {} (mm)", convention.name()),
     );
     for w in 0..sc.wheels.len() {
         for s in 0..2 {
-            let d = wear_depth(&run.initial_profiles()[w][s], current(w, s));
+            let d = wear_depth_as(&run.initial_profiles()[w][s], current(w, s), convention);
             let pts = d
                 .y_m
                 .iter()
@@ -594,28 +615,14 @@ fn figures(out: &Path, run: &WearRun) -> anyhow::Result<()> {
     .stacked(per_wheel(&|w| w.sh_mm, "flange height Sh (mm)"))
     .stacked(per_wheel(&|w| w.qr_mm, "qR (mm)"));
     save(&fig, out, "evolution")?;
-    if st.options.method.uses_classes() && !run.classes().is_empty() {
-        let mut p = Panel::new(
-            "lateral displacement Y of the class (mm)",
-            "samples in the class",
-        );
-        for (w, cs) in run.classes().iter().enumerate() {
-            p.series.push(Series::points(
-                &format!("ws{}", w + 1),
-                cs.iter()
-                    .map(|c| (c.y_rel_m * 1e3, c.count as f64))
-                    .collect(),
-            ));
+    if let Some(t) = run.lap_trace() {
+        use wheelwear::report::wear_figures;
+        let m = st.options.method.name();
+        wear_figures::t_gamma(out, t, &format!("Tγ along the last evaluated lap ({m})"))?;
+        if st.options.method.uses_classes() && !run.classes().is_empty() {
+            let bin = wheelwear::longterm::results::LATERAL_BIN_M;
+            wear_figures::classes(out, t, run.classes(), m, bin)?;
         }
-        let fig = Figure::new(
-            &format!(
-                "Class populations ({}, {} classes on the leading wheelset)",
-                st.options.method.name(),
-                run.classes()[0].len()
-            ),
-            p,
-        );
-        save(&fig, out, "classes")?;
     }
     Ok(())
 }

@@ -130,6 +130,50 @@ pub fn build_classes(
     }
 }
 
+/// The class of every sample of wheelset `w` (time order): the index into what
+/// [`build_classes`] returns for the same arguments (same sort, same grouping; ties in Y keep time
+/// order in both, the sorts being stable). Empty for the methods without classes.
+pub fn class_of_samples(
+    h: &TimeHistory,
+    w: usize,
+    method: Method,
+    opts: &ClassOptions,
+) -> Vec<usize> {
+    let n = h.samples.len();
+    let y = |k: usize| h.samples[k].wheelsets[w].y_rel_m;
+    let mut order: Vec<usize> = (0..n).collect();
+    let mut of = vec![0usize; n];
+    match method {
+        Method::Constant => {}
+        Method::TimeClasses => {
+            let size = opts.samples_per_class(n);
+            for (k, c) in of.iter_mut().enumerate() {
+                *c = k / size;
+            }
+        }
+        Method::FixedInterval => {
+            order.sort_by(|&a, &b| y(a).total_cmp(&y(b)));
+            let bin = |k: usize| (y(k) / opts.width_m).floor() as i64;
+            let mut class = 0;
+            for (i, &k) in order.iter().enumerate() {
+                if i > 0 && bin(k) != bin(order[i - 1]) {
+                    class += 1;
+                }
+                of[k] = class;
+            }
+        }
+        Method::LateralClasses => {
+            order.sort_by(|&a, &b| y(a).total_cmp(&y(b)));
+            let size = opts.samples_per_class(n);
+            for (i, &k) in order.iter().enumerate() {
+                of[k] = i / size;
+            }
+        }
+        Method::ClosedLoop | Method::RealTime => return Vec::new(),
+    }
+    of
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -208,6 +252,36 @@ mod tests {
         for c in build_classes(&h, 0, Method::FixedInterval, &o, 40.0) {
             let k = (c.y_range_m.0 / 2.5e-3).floor();
             assert!(c.y_rel_m >= k * 2.5e-3 && c.y_rel_m < (k + 1.0) * 2.5e-3);
+        }
+    }
+
+    /// Every sample's class holds it: per method the class sizes from the membership are the
+    /// classes' counts, and each sample's Y lies in its class's Y range (exact comparisons: the
+    /// same numbers, only grouped).
+    #[test]
+    fn class_of_samples_matches_the_classes() {
+        let ys: Vec<f64> = (0..203).map(|i| 1e-3 * (0.37 * i as f64).sin()).collect();
+        let h = history(&ys);
+        for m in [
+            Method::Constant,
+            Method::FixedInterval,
+            Method::TimeClasses,
+            Method::LateralClasses,
+        ] {
+            let o = ClassOptions::default();
+            let c = build_classes(&h, 0, m, &o, 40.0);
+            let of = class_of_samples(&h, 0, m, &o);
+            let mut counts = vec![0usize; c.len()];
+            for (k, &j) in of.iter().enumerate() {
+                counts[j] += 1;
+                let (lo, hi) = c[j].y_range_m;
+                assert!(ys[k] >= lo && ys[k] <= hi, "{m:?}: sample {k}");
+            }
+            assert_eq!(
+                counts,
+                c.iter().map(|c| c.count).collect::<Vec<_>>(),
+                "{m:?}"
+            );
         }
     }
 }

@@ -3,8 +3,44 @@
 //! order in d the distance along the normal between the two curves; wheel material lies above
 //! the line, so wear raises z), the worn area `A = ∫ (z_worn − z_new) dy = ∫ d ds`
 //! (trapezoidal over the points) and the largest depth.
+//!
+//! [`DepthConvention::Vertical`] reports the seed's convention instead, `z_worn(y) − z_new(y)`
+//! at the same y: larger than the normal depth by 1/cos δ (+6 % at 20°, ×2.9 on the 70° flank).
+//! The convention changes only what is reported; the profiles, the updates and the run's own
+//! checks (the reprofiling depth limit, the adaptive step) always use the normal depth.
 
 use crate::profile::Profile;
+
+/// How a wear depth is measured.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum DepthConvention {
+    /// Along the initial profile's normal (wheelwear's default).
+    #[default]
+    Normal,
+    /// Vertically, z_worn − z_new at the same lateral position (the seed's convention).
+    Vertical,
+}
+
+impl DepthConvention {
+    /// From `normal` or `vertical`.
+    pub fn from_name(name: &str) -> Result<Self, String> {
+        match name {
+            "normal" => Ok(Self::Normal),
+            "vertical" => Ok(Self::Vertical),
+            other => Err(format!(
+                "unknown depth convention {other:?}: expected normal or vertical"
+            )),
+        }
+    }
+
+    /// `normal` or `vertical`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Normal => "normal",
+            Self::Vertical => "vertical",
+        }
+    }
+}
 
 /// Depth of wear per lateral position of the initial profile.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,8 +56,17 @@ pub struct WearDepth {
 }
 
 /// The wear of `current` relative to `initial` on the initial profile's points inside the
-/// current profile's lateral range.
+/// current profile's lateral range, as the normal depth.
 pub fn wear_depth(initial: &Profile, current: &Profile) -> WearDepth {
+    wear_depth_as(initial, current, DepthConvention::Normal)
+}
+
+/// [`wear_depth`] with the depth measured by `convention` (the worn area is the same).
+pub fn wear_depth_as(
+    initial: &Profile,
+    current: &Profile,
+    convention: DepthConvention,
+) -> WearDepth {
     let (lo, hi) = current.y_range();
     let (mut y, mut d, mut dz) = (Vec::new(), Vec::new(), Vec::new());
     for (&yi, &zi) in initial.y().iter().zip(initial.z()) {
@@ -32,7 +77,10 @@ pub fn wear_depth(initial: &Profile, current: &Profile) -> WearDepth {
         let delta_z = current.z_at(yi) - zi;
         y.push(yi);
         dz.push(delta_z);
-        d.push(delta_z / (1.0 + slope * slope).sqrt());
+        d.push(match convention {
+            DepthConvention::Normal => delta_z / (1.0 + slope * slope).sqrt(),
+            DepthConvention::Vertical => delta_z,
+        });
     }
     let area = y
         .windows(2)
@@ -81,5 +129,30 @@ mod tests {
         let d = wear_depth(&s, &s);
         assert_eq!(d.worn_area_m2, 0.0);
         assert_eq!(d.max_depth_m, 0.0);
+    }
+
+    /// The vertical depth of a uniform vertical lift h is h everywhere (the lift itself, exact)
+    /// and the normal depth times √(1 + slope²) at every point (to rounding, 1e-15 relative);
+    /// the worn area does not depend on the convention.
+    #[test]
+    fn vertical_depth_is_the_lift_and_normal_times_secant() {
+        let s = Profile::s1002();
+        let h = 1e-4;
+        let pts: Vec<(f64, f64)> = s.y().iter().zip(s.z()).map(|(&y, &z)| (y, z + h)).collect();
+        let w = s.with_points(&pts).unwrap();
+        let n = wear_depth(&s, &w);
+        let v = wear_depth_as(&s, &w, DepthConvention::Vertical);
+        assert_eq!(n.worn_area_m2, v.worn_area_m2);
+        for ((y, dn), dv) in n.y_m.iter().zip(&n.depth_m).zip(&v.depth_m) {
+            assert!((dv - h).abs() < 1e-15, "y = {y}: {dv}");
+            let slope = s.eval(*y).slope;
+            assert!((dn * (1.0 + slope * slope).sqrt() - dv).abs() <= 1e-15 * dv.abs().max(h));
+        }
+        assert!(v.max_depth_m >= n.max_depth_m);
+        assert_eq!(
+            DepthConvention::from_name("vertical"),
+            Ok(DepthConvention::Vertical)
+        );
+        assert!(DepthConvention::from_name("sideways").is_err());
     }
 }

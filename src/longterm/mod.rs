@@ -17,13 +17,15 @@ pub mod point_wear;
 pub mod recompute;
 pub mod results;
 pub mod run;
+pub mod sections;
 pub mod state;
 
 pub use classes::{ClassState, build_classes};
-pub use depth::{WearDepth, wear_depth};
+pub use depth::{DepthConvention, WearDepth, wear_depth, wear_depth_as};
 pub use error::{LongtermError, wheel_label};
 pub use method::{ClassOptions, LongtermOptions, Method, Step};
 pub use point_wear::{LoadedPoint, PointWear};
-pub use results::write_results;
+pub use results::{write_results, write_results_as};
 pub use run::WearRun;
+pub use sections::{LapTrace, SampleWear, SectionRow, sections};
 pub use state::{EvolutionRow, ProfileData, RunState, WheelRow};

@@ -68,6 +68,8 @@ pub struct PointWear {
     /// Inclined rail profiles (left, right) in the geometry's rail frame, for the conformal
     /// patch bound; `None` (the default) uses the point's curvatures alone.
     rails: Option<[Profile; 2]>,
+    /// Frictional work per metre rolled of the last point added (N; 0 if it was unloaded).
+    last_work_n: f64,
 }
 
 impl PointWear {
@@ -84,6 +86,7 @@ impl PointWear {
             material,
             mu,
             rails: None,
+            last_work_n: 0.0,
         })
     }
 
@@ -101,6 +104,12 @@ impl PointWear {
         Ok(())
     }
 
+    /// Frictional work per metre rolled, Σ_e |τ_e|·|s_e|·A_e (N), of the patch the last
+    /// [`Self::add`] solved; 0 when that point was unloaded (nothing solved).
+    pub fn last_friction_work_n(&self) -> f64 {
+        self.last_work_n
+    }
+
     /// Adds the wear of point `p` on wheel `side` (0 left, 1 right) of `profile` over
     /// `distance_m` rolled at `speed_mps` into `acc`. Unloaded points add nothing.
     pub fn add(
@@ -112,6 +121,7 @@ impl PointWear {
         distance_m: f64,
         speed_mps: f64,
     ) -> Result<PatchWear, String> {
+        self.last_work_n = 0.0;
         if p.normal_n.is_nan() || p.normal_n <= 0.0 || distance_m <= 0.0 {
             return Ok(PatchWear::default());
         }
@@ -120,6 +130,7 @@ impl PointWear {
         let patch = patch_of(g, p.normal_n, &self.material, rail)?;
         fastsim(&patch, &p.creep, self.mu, &self.material, &mut self.ws)
             .map_err(|e| e.to_string())?;
+        self.last_work_n = self.ws.friction_work_n();
         let place = PatchPlacement {
             y_wheel_m: g.y_wheel_m,
             profile_slope_angle_rad: profile.eval(g.y_wheel_m).slope.atan(),

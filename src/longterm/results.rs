@@ -7,9 +7,13 @@
 //! - `profile_left.csv`, `profile_right.csv` (`profile_ws{n}_{side}.csv`): the worn profiles;
 //! - `profile_new_left.csv`, … : the profiles the run started from;
 //! - `evolution.csv`: one row per update;
-//! - `classes.csv` (methods I–IV): class, wheelset, Y range and representative Y, count.
+//! - `classes.csv` (methods I–IV): class, wheelset, Y range and representative Y, count, and
+//!   the class's Tγ and share of each wheel's wear on the last evaluated lap;
+//! - `lateral.csv`: histogram of the last evaluated lap's lateral displacement per wheelset;
+//! - `sections.csv`: the last evaluated lap per track segment and wheel (see `sections`), and
+//!   in the summary per wheel the lap averages `t_gamma_mean_n` and `mass_mg_per_lap`.
 
-use super::depth::wear_depth;
+use super::depth::{DepthConvention, wear_depth, wear_depth_as};
 use super::error::{LongtermError, wheel_label};
 use super::run::WearRun;
 use crate::output::{write_atomic, write_csv, write_json};
@@ -17,6 +21,9 @@ use serde_json::{Value, json};
 use std::path::Path;
 
 const SIDES: [&str; 2] = ["left", "right"];
+
+/// Bin width of `lateral.csv` (m): 0.1 mm, half the width of method II's default classes.
+pub const LATERAL_BIN_M: f64 = 1e-4;
 
 fn io(e: crate::output::OutputError) -> LongtermError {
     LongtermError::Io(e.to_string())
@@ -56,9 +63,22 @@ pub fn evolution_header(n: usize) -> Vec<String> {
     h
 }
 
-#[allow(clippy::needless_range_loop)] // wheel index w and side index both address several arrays
-/// Writes the result files into `dir` and returns the summary (with `extra`'s keys merged).
+/// Writes the result files into `dir` and returns the summary (with `extra`'s keys merged),
+/// depths as normal depths.
 pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, LongtermError> {
+    write_results_as(dir, run, extra, DepthConvention::Normal)
+}
+
+#[allow(clippy::needless_range_loop)] // wheel index w and side index both address several arrays
+/// [`write_results`] with `max_depth_mm` and `wear_*.csv` in the depth `convention`; the
+/// summary holds both conventions' maxima (`max_depth_mm_normal`, `max_depth_mm_vertical`)
+/// and names the one reported (`depth_convention`).
+pub fn write_results_as(
+    dir: &Path,
+    run: &WearRun,
+    extra: Value,
+    convention: DepthConvention,
+) -> Result<Value, LongtermError> {
     let st = run.state();
     let sc = run.scenario();
     let nw = sc.wheels.len();
@@ -72,7 +92,13 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
             } else {
                 &sc.wheels[w].right
             };
-            let d = wear_depth(&run.initial_profiles()[w][side], cur);
+            let d = wear_depth_as(&run.initial_profiles()[w][side], cur, convention);
+            let dn = wear_depth(&run.initial_profiles()[w][side], cur);
+            let dv = wear_depth_as(
+                &run.initial_profiles()[w][side],
+                cur,
+                DepthConvention::Vertical,
+            );
             let rows = d
                 .y_m
                 .iter()
@@ -92,6 +118,8 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
             )
             .map_err(io)?;
             let limit = super::limits::first_reached(&st.evolution, w, side);
+            let lap = run.lap_trace();
+            let k = 2 * w + side;
             let g0 = run.initial_profiles()[w][side].wheel_gauge();
             let g = cur.wheel_gauge();
             per_wheel.push(json!({
@@ -99,11 +127,16 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
                 "wheelset": w + 1,
                 "side": SIDES[side],
                 "max_depth_mm": d.max_depth_m * 1e3,
+                "max_depth_mm_normal": dn.max_depth_m * 1e3,
+                "max_depth_mm_vertical": dv.max_depth_m * 1e3,
                 "worn_area_mm2": d.worn_area_m2 * 1e6,
                 "flange_thickness_mm_initial": g0.as_ref().map(|g| g.flange_thickness_mm).ok(),
                 "flange_thickness_mm_final": g.as_ref().map(|g| g.flange_thickness_mm).ok(),
                 "flange_height_mm_final": g.as_ref().map(|g| g.flange_height_mm).ok(),
                 "qr_mm_final": g.as_ref().map(|g| g.qr_mm).ok(),
+                // The last evaluated lap (null when this session evaluated none).
+                "t_gamma_mean_n": lap.map(|t| t.t_gamma_mean_n(k)),
+                "mass_mg_per_lap": lap.map(|t| t.mass_mg_per_lap(k)),
                 // The first update past a reprofiling limit (EN 15313), or null.
                 "reprofiling_limit": limit
                     .as_ref()
@@ -135,8 +168,16 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
     });
     write_csv(&dir.join("evolution.csv"), &hdr, rows).map_err(io)?;
     if st.options.method.uses_classes() && !run.classes().is_empty() {
+        // What each class did on the last evaluated lap (NaN when this session evaluated none).
+        let lap = run.lap_trace().filter(|t| !t.classes.is_empty());
         let rows = run.classes().iter().enumerate().flat_map(|(w, cs)| {
             cs.iter().enumerate().map(move |(k, c)| {
+                let did = |f: &dyn Fn(&super::sections::LapTrace, usize) -> f64, side| {
+                    lap.map_or(f64::NAN, |t| f(t, side))
+                };
+                let t_gamma =
+                    |t: &super::sections::LapTrace, side: usize| t.classes[w][k][side].t_gamma_n;
+                let share = |t: &super::sections::LapTrace, side| t.class_share(w, k, side);
                 vec![
                     (k + 1) as f64,
                     (w + 1) as f64,
@@ -144,13 +185,51 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
                     c.y_range_m.1 * 1e3,
                     c.y_rel_m * 1e3,
                     c.count as f64,
+                    did(&t_gamma, 0),
+                    did(&t_gamma, 1),
+                    did(&share, 0),
+                    did(&share, 1),
                 ]
             })
         });
         write_csv(
             &dir.join("classes.csv"),
-            &["class", "wheelset", "y_min_mm", "y_max_mm", "y_mm", "count"],
+            &[
+                "class",
+                "wheelset",
+                "y_min_mm",
+                "y_max_mm",
+                "y_mm",
+                "count",
+                "t_gamma_left_n",
+                "t_gamma_right_n",
+                "share_of_wear_left",
+                "share_of_wear_right",
+            ],
             rows,
+        )
+        .map_err(io)?;
+    }
+    if let Some(t) = run.lap_trace() {
+        // The lap's lateral displacement per wheelset in 0.1 mm bins (the class figures).
+        let rows = t.y_rel_m.iter().enumerate().flat_map(|(w, y)| {
+            super::sections::histogram(y, LATERAL_BIN_M)
+                .into_iter()
+                .map(move |(lo, hi, n)| vec![(w + 1) as f64, lo * 1e3, hi * 1e3, n as f64])
+        });
+        write_csv(
+            &dir.join("lateral.csv"),
+            &["wheelset", "y_min_mm", "y_max_mm", "samples"],
+            rows,
+        )
+        .map_err(io)?;
+    }
+    if let Some(t) = run.lap_trace() {
+        let rows = super::sections::sections(t, &sc.track);
+        crate::output::write_csv_text(
+            &dir.join("sections.csv"),
+            &super::sections::SECTIONS_HEADER,
+            super::sections::section_fields(&rows),
         )
         .map_err(io)?;
     }
@@ -167,8 +246,12 @@ pub fn write_results(dir: &Path, run: &WearRun, extra: Value) -> Result<Value, L
         "step": st.options.step,
         "wall_s": st.wall_s,
         "max_depth_mm": lr(&|s| per_wheel[s]["max_depth_mm"].clone()),
+        "depth_convention": convention.name(),
+        "max_depth_mm_normal": lr(&|s| per_wheel[s]["max_depth_mm_normal"].clone()),
+        "max_depth_mm_vertical": lr(&|s| per_wheel[s]["max_depth_mm_vertical"].clone()),
         "worn_area_mm2": lr(&|s| per_wheel[s]["worn_area_mm2"].clone()),
         "flange_thickness_mm_final": lr(&|s| per_wheel[s]["flange_thickness_mm_final"].clone()),
+        "t_gamma_mean_n": lr(&|s| per_wheel[s]["t_gamma_mean_n"].clone()),
         "conicity_3mm_initial": first.and_then(|r| r.conicity_3mm[0]),
         "conicity_3mm_final": last.and_then(|r| r.conicity_3mm[0]),
         "conicity_3mm_per_wheelset": {

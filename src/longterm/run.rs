@@ -22,6 +22,7 @@ use super::error::{LongtermError, wheel_label};
 use super::method::{LongtermOptions, Method, Step};
 use super::point_wear::{LoadedPoint, PointWear};
 use super::recompute::{from_search, loaded_points};
+use super::sections::{LapTrace, SampleWear};
 use super::state::{EvolutionRow, ProfileData, RunState, STATE_VERSION, WheelRow};
 use crate::contact::Creepages;
 use crate::dynamics::kinematics::WheelsetMotion;
@@ -137,6 +138,8 @@ pub struct WearRun {
     pw: PointWear,
     history: Option<TimeHistory>,
     classes: Vec<Vec<ClassState>>,
+    /// What each sample of the last evaluated lap did (see `sections`).
+    lap: Option<LapTrace>,
 }
 
 fn motion_of(ws: &WheelsetSample, speed_mps: f64) -> WheelsetMotion {
@@ -216,6 +219,7 @@ impl WearRun {
             pw,
             history: None,
             classes: Vec::new(),
+            lap: None,
         };
         if run.state.evolution.is_empty() {
             let rows = vec![[0.0; 2]; run.sc.wheels.len()];
@@ -280,6 +284,12 @@ impl WearRun {
     /// The classes of each wheelset (methods I–IV, after the first iteration).
     pub fn classes(&self) -> &[Vec<ClassState>] {
         &self.classes
+    }
+
+    /// What each sample of the last lap this session evaluated did, per wheel (`None` before
+    /// the first step of a session).
+    pub fn lap_trace(&self) -> Option<&LapTrace> {
+        self.lap.as_ref()
     }
 
     /// Whether the distance is reached.
@@ -443,7 +453,7 @@ impl WearRun {
         p: &LoadedPoint,
         distance_m: f64,
         at_s_m: f64,
-    ) -> Result<(), LongtermError> {
+    ) -> Result<crate::wear::PatchWear, LongtermError> {
         let profile = if side == 0 {
             &self.sc.wheels[w].left
         } else {
@@ -451,7 +461,7 @@ impl WearRun {
         };
         let v = self.state.options.speed_mps;
         match self.pw.add(acc, profile, side, p, distance_m, v) {
-            Ok(_) => Ok(()),
+            Ok(w) => Ok(w),
             Err(e) => Err(self.wheel_err(w, side, format!("at s = {at_s_m:.1} m: {e}"))),
         }
     }
@@ -474,12 +484,13 @@ impl WearRun {
             .enumerate()
             .flat_map(|(w, [l, r])| [(w, 0, l), (w, 1, r)])
             .collect();
-        let done: Vec<Result<WearAccumulator, LongtermError>> = jobs
+        let done: Vec<Result<(WearAccumulator, Vec<SampleWear>), LongtermError>> = jobs
             .into_par_iter()
             .map(|(w, side, mut acc)| {
                 let mut pw = this.pw.clone();
                 let profile = this.profile(w, side);
-                for s in &h.samples {
+                let mut rec = vec![SampleWear::default(); h.samples.len()];
+                for (s, rec) in h.samples.iter().zip(&mut rec) {
                     for p in s.wheelsets[w].wheels[side].points.iter().flatten() {
                         let lp = LoadedPoint {
                             geometry: p.geometry(),
@@ -490,19 +501,25 @@ impl WearRun {
                                 phi_per_m: p.phi_per_m,
                             },
                         };
-                        pw.add(&mut acc, profile, side, &lp, d, v).map_err(|e| {
+                        let pwr = pw.add(&mut acc, profile, side, &lp, d, v).map_err(|e| {
                             this.wheel_err(w, side, format!("at s = {:.1} m: {e}", s.s_m))
                         })?;
+                        rec.add(pw.last_friction_work_n(), pwr.mass_mg);
                     }
                 }
-                Ok(acc)
+                Ok((acc, rec))
             })
             .collect();
         let mut out = Vec::with_capacity(done.len() / 2);
+        let mut trace = LapTrace::of_history(h, done.len(), 1.0);
         let mut it = done.into_iter();
         while let (Some(l), Some(r)) = (it.next(), it.next()) {
-            out.push([l?, r?]);
+            let ((l, lr), (r, rr)) = (l?, r?);
+            let k = 2 * out.len();
+            (trace.wheels[k], trace.wheels[k + 1]) = (lr, rr);
+            out.push([l, r]);
         }
+        self.lap = Some(trace);
         Ok(out)
     }
 
@@ -513,25 +530,42 @@ impl WearRun {
         let classes = std::mem::take(&mut self.classes);
         let result = self.add_classes(&classes, &mut accs);
         self.classes = classes;
-        result.map(|_| accs)
+        let class_wear = result?;
+        if let Some(h) = &self.history {
+            let o = &self.state.options;
+            let of: Vec<Vec<usize>> = (0..self.classes.len())
+                .map(|w| super::classes::class_of_samples(h, w, o.method, &o.classes))
+                .collect();
+            let counts: Vec<Vec<usize>> = self
+                .classes
+                .iter()
+                .map(|cs| cs.iter().map(|c| c.count).collect())
+                .collect();
+            self.lap = Some(LapTrace::from_classes(h, &of, &class_wear, &counts));
+        }
+        Ok(accs)
     }
 
-    /// The wear of every class of every wheelset into `accs`. Each class's contact is found
-    /// directly at its Y, warm-started from the centre table's row nearest to it (the sweep's
-    /// solution there, or its end row).
+    /// The wear of every class of every wheelset into `accs`, and what each class did (per
+    /// wheelset, class, side). Each class's contact is found directly at its Y, warm-started
+    /// from the centre table's row nearest to it (the sweep's solution there, or its end row).
     #[allow(clippy::needless_range_loop)] // side indexes accumulators, profiles and wheels alike
     fn add_classes(
         &mut self,
         classes: &[Vec<ClassState>],
         accs: &mut [[WearAccumulator; 2]],
-    ) -> Result<(), LongtermError> {
+    ) -> Result<Vec<Vec<[SampleWear; 2]>>, LongtermError> {
+        let mut done: Vec<Vec<[SampleWear; 2]>> = classes
+            .iter()
+            .map(|cs| vec![[SampleWear::default(); 2]; cs.len()])
+            .collect();
         let n: usize = classes
             .first()
             .map_or(0, |c| c.iter().map(|c| c.count).sum());
         let d = self.state.lap_m / n.max(1) as f64;
         for (w, cs) in classes.iter().enumerate() {
             let mut search = self.contact_search(w, &self.sc.wheels[w])?;
-            for c in cs {
+            for (ci, c) in cs.iter().enumerate() {
                 let guess = self.sc.tables[w].lookup(c.y_rel_m);
                 let at = format!("class at Y = {:.3} mm", c.y_rel_m * 1e3);
                 let sol = search
@@ -545,7 +579,8 @@ impl WearRun {
                         .map_err(|e| self.wheel_err(w, side, e))?;
                     let pts = loaded_points(side, &cands, c.wheel_load_n[side], &c.motion, sol.y_m);
                     for p in pts.iter().flatten() {
-                        self.add(&mut accs[w][side], w, side, p, d * c.count as f64, 0.0)
+                        let pwr = self
+                            .add(&mut accs[w][side], w, side, p, d * c.count as f64, 0.0)
                             .map_err(|e| match e {
                                 LongtermError::Wheel {
                                     iteration,
@@ -560,11 +595,12 @@ impl WearRun {
                                 },
                                 other => other,
                             })?;
+                        done[w][ci][side].add(self.pw.last_friction_work_n(), pwr.mass_mg);
                     }
                 }
             }
         }
-        Ok(())
+        Ok(done)
     }
 
     fn multiplier(&self, accs: &[[WearAccumulator; 2]]) -> Result<f64, LongtermError> {
@@ -796,6 +832,7 @@ impl WearRun {
         let mut warm: Vec<Option<(f64, f64)>> = vec![None; nw];
         let dy = self.state.options.grid_dy_m;
         let uo = self.update_options(1.0);
+        let mut trace = LapTrace::of_history(h, 2 * nw, frac);
         for (k, s) in h.samples.iter().enumerate() {
             for w in 0..nw {
                 let ws = &s.wheelsets[w];
@@ -818,9 +855,11 @@ impl WearRun {
                     let mut acc = WearAccumulator::new(prof, dy)
                         .map_err(|e| self.wheel_err(w, side, e.to_string()))?;
                     for p in pts.iter().flatten() {
-                        self.pw.add(&mut acc, prof, side, p, d, v).map_err(|e| {
+                        let pwr = self.pw.add(&mut acc, prof, side, p, d, v).map_err(|e| {
                             self.wheel_err(w, side, format!("at s = {:.1} m: {e}", s.s_m))
                         })?;
+                        trace.wheels[2 * w + side][k]
+                            .add(self.pw.last_friction_work_n(), pwr.mass_mg);
                     }
                     if acc.mass_mg() > 0.0 {
                         let (np, _) = update_profile(prof, &acc, &uo)
@@ -838,6 +877,7 @@ impl WearRun {
             }
         }
         progress(1.0);
+        self.lap = Some(trace);
         Ok((profiles, frac))
     }
 }

@@ -3,5 +3,6 @@
 pub mod figure;
 pub mod study;
 pub mod study_figures;
+pub mod wear_figures;
 
 pub use figure::{Figure, FigureError, Heatmap, Panel, Series, Style, save};

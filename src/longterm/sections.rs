@@ -1,0 +1,358 @@
+//! Where a run's wear comes from along the line: the lap a wear run evaluated last, sample by
+//! sample and wheel by wheel, aggregated over the track's layout segments (straight, clothoid,
+//! curve of radius R).
+//!
+//! Per sample k and wheel: the frictional work per metre rolled `Tγ_k = Σ_patches Σ_e |τ_e|·|s_e|·A_e`
+//! (N, [`crate::contact::FastsimWorkspace::friction_work_n`] after each patch's solve) and the
+//! mass the wear law removed, `m_k` (mg over the distance the sample stands for). Per segment j
+//! (the samples whose wrapped position falls in it): `Tγ_mean = Σ_k Tγ_k / n_j` (samples are
+//! equally spaced in time at constant speed, so this is the distance average), `Tγ_max`, the mass
+//! per lap `Σ_k m_k / laps` and its share of the wheel's lap total. The records are taken while
+//! the wear is computed (no second contact solve): the closed loop's lap, the class methods'
+//! lap (each sample carries its class's values, the class's mass split evenly over its samples),
+//! the real-time method's last (possibly fractional) lap.
+
+use super::error::wheel_label;
+use crate::dynamics::TimeHistory;
+use crate::track::{SegmentKind, Track};
+
+/// What one wheel did at one sample.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SampleWear {
+    /// Frictional work per metre rolled, summed over the wheel's loaded patches (N).
+    pub t_gamma_n: f64,
+    /// Mass removed over the distance the sample stands for (mg).
+    pub mass_mg: f64,
+}
+
+impl SampleWear {
+    /// Adds one patch's work and mass.
+    pub fn add(&mut self, t_gamma_n: f64, mass_mg: f64) {
+        self.t_gamma_n += t_gamma_n;
+        self.mass_mg += mass_mg;
+    }
+}
+
+/// The evaluated lap: sample positions and, per wheel (wheelset-major: 1L, 1R, 2L, …), what each
+/// sample did.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LapTrace {
+    /// Position of each sample along the track (m; wrapped onto the layout when aggregated).
+    pub s_m: Vec<f64>,
+    /// Track curvature at each sample (1/m), for the figure.
+    pub curvature_1_per_m: Vec<f64>,
+    /// `wheels[2·w + side][k]`: wheelset w, side (0 left), sample k.
+    pub wheels: Vec<Vec<SampleWear>>,
+    /// `y_rel_m[w][k]`: lateral displacement of wheelset w relative to the rails (m), when the
+    /// trace comes from a time history (empty otherwise).
+    pub y_rel_m: Vec<Vec<f64>>,
+    /// Class methods: `classes[w][c][side]`, what class c of wheelset w did over the lap (its
+    /// Tγ and its whole mass); empty for the other methods.
+    pub classes: Vec<Vec<[SampleWear; 2]>>,
+    /// Laps the recorded masses cover (1, or the real-time method's last fraction).
+    pub laps: f64,
+}
+
+impl LapTrace {
+    /// An empty trace for `n_wheels` wheels over samples at `s_m` with curvature `curvature`.
+    pub fn new(s_m: Vec<f64>, curvature: Vec<f64>, n_wheels: usize, laps: f64) -> Self {
+        let n = s_m.len();
+        Self {
+            s_m,
+            curvature_1_per_m: curvature,
+            wheels: vec![vec![SampleWear::default(); n]; n_wheels],
+            y_rel_m: Vec::new(),
+            classes: Vec::new(),
+            laps,
+        }
+    }
+
+    /// An empty trace over the samples of `h`.
+    pub fn of_history(h: &TimeHistory, n_wheels: usize, laps: f64) -> Self {
+        let mut t = Self::new(
+            h.samples.iter().map(|s| s.s_m).collect(),
+            h.samples.iter().map(|s| s.curvature_1_per_m).collect(),
+            n_wheels,
+            laps,
+        );
+        t.y_rel_m = (0..n_wheels / 2)
+            .map(|w| h.samples.iter().map(|s| s.wheelsets[w].y_rel_m).collect())
+            .collect();
+        t
+    }
+
+    /// The class methods' lap: every sample of wheelset w takes its class's values,
+    /// `class_of[w][k]` the class of sample k and `class_wear[w][c][side]` what class c did
+    /// over its whole weight, its mass split evenly over its `count` samples.
+    pub fn from_classes(
+        h: &TimeHistory,
+        class_of: &[Vec<usize>],
+        class_wear: &[Vec<[SampleWear; 2]>],
+        counts: &[Vec<usize>],
+    ) -> Self {
+        let mut t = Self::of_history(h, 2 * class_of.len(), 1.0);
+        for (w, of) in class_of.iter().enumerate() {
+            for (k, &c) in of.iter().enumerate() {
+                for (side, cw) in class_wear[w][c].iter().enumerate() {
+                    t.wheels[2 * w + side][k] = SampleWear {
+                        t_gamma_n: cw.t_gamma_n,
+                        mass_mg: cw.mass_mg / counts[w][c].max(1) as f64,
+                    };
+                }
+            }
+        }
+        t.classes = class_wear.to_vec();
+        t
+    }
+
+    /// Share of class c of wheelset w in the wheel `side`'s lap mass (0–1; NaN without wear).
+    pub fn class_share(&self, w: usize, c: usize, side: usize) -> f64 {
+        let total = self.mass_mg_per_lap(2 * w + side);
+        let m = self.classes[w][c][side].mass_mg / self.laps;
+        if total > 0.0 { m / total } else { f64::NAN }
+    }
+
+    /// Lap average of Tγ of wheel `k` (N): the mean over the samples.
+    pub fn t_gamma_mean_n(&self, k: usize) -> f64 {
+        let w = &self.wheels[k];
+        w.iter().map(|s| s.t_gamma_n).sum::<f64>() / w.len().max(1) as f64
+    }
+
+    /// Mass of wheel `k` per lap (mg).
+    pub fn mass_mg_per_lap(&self, k: usize) -> f64 {
+        self.wheels[k].iter().map(|s| s.mass_mg).sum::<f64>() / self.laps
+    }
+}
+
+/// One row of `sections.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionRow {
+    /// Segment number in travel order, from 1.
+    pub segment: usize,
+    /// `straight`, `clothoid` or `curve`.
+    pub kind: &'static str,
+    /// Signed radius of a curve (m, positive = left), `None` otherwise.
+    pub radius_m: Option<f64>,
+    /// Segment length (m).
+    pub length_m: f64,
+    /// Wheel label (`1L`, `1R`, …).
+    pub wheel: String,
+    /// Mean Tγ over the segment's samples (N; NaN when no sample fell in it).
+    pub t_gamma_mean_n: f64,
+    /// Largest Tγ over the segment's samples (N; NaN when none).
+    pub t_gamma_max_n: f64,
+    /// Mass removed per lap in the segment (mg).
+    pub mass_mg_per_lap: f64,
+    /// The segment's share of the wheel's lap mass (0–1; NaN when the wheel did not wear).
+    pub share_of_wear: f64,
+}
+
+/// The `sections.csv` header.
+pub const SECTIONS_HEADER: [&str; 9] = [
+    "segment",
+    "kind",
+    "radius_m",
+    "length_m",
+    "wheel",
+    "t_gamma_mean_n",
+    "t_gamma_max_n",
+    "mass_mg_per_lap",
+    "share_of_wear",
+];
+
+fn kind_name(k: SegmentKind) -> &'static str {
+    match k {
+        SegmentKind::Straight => "straight",
+        SegmentKind::Clothoid => "clothoid",
+        SegmentKind::Curve => "curve",
+    }
+}
+
+/// The trace aggregated per segment of `track` and wheel: segment-major, wheels in trace order.
+pub fn sections(trace: &LapTrace, track: &Track) -> Vec<SectionRow> {
+    let segs = track.segments();
+    let seg_of: Vec<usize> = trace.s_m.iter().map(|&s| track.at(s).segment).collect();
+    let mut rows = Vec::with_capacity(segs.len() * trace.wheels.len());
+    for (j, g) in segs.iter().enumerate() {
+        for (k, w) in trace.wheels.iter().enumerate() {
+            let (mut n, mut sum, mut max, mut mass) = (0usize, 0.0, f64::NAN, 0.0);
+            for (s, _) in w.iter().zip(&seg_of).filter(|(_, seg)| **seg == j) {
+                n += 1;
+                sum += s.t_gamma_n;
+                max = if n == 1 {
+                    s.t_gamma_n
+                } else {
+                    max.max(s.t_gamma_n)
+                };
+                mass += s.mass_mg;
+            }
+            let total = trace.mass_mg_per_lap(k);
+            let mass = mass / trace.laps;
+            rows.push(SectionRow {
+                segment: j + 1,
+                kind: kind_name(g.kind),
+                radius_m: g.radius_m(),
+                length_m: g.length_m,
+                wheel: wheel_label(k / 2, k % 2),
+                t_gamma_mean_n: if n > 0 { sum / n as f64 } else { f64::NAN },
+                t_gamma_max_n: max,
+                mass_mg_per_lap: mass,
+                share_of_wear: if total > 0.0 { mass / total } else { f64::NAN },
+            });
+        }
+    }
+    rows
+}
+
+/// Histogram of `y_m` in bins of `bin_m` aligned on multiples of it: (lower edge, upper edge,
+/// count) from the lowest to the highest occupied bin, empty bins included.
+pub fn histogram(y_m: &[f64], bin_m: f64) -> Vec<(f64, f64, usize)> {
+    let bin = |y: f64| (y / bin_m).floor() as i64;
+    let (Some(lo), Some(hi)) = (
+        y_m.iter().filter(|v| v.is_finite()).map(|&y| bin(y)).min(),
+        y_m.iter().filter(|v| v.is_finite()).map(|&y| bin(y)).max(),
+    ) else {
+        return Vec::new();
+    };
+    let mut counts = vec![0usize; (hi - lo + 1) as usize];
+    for &y in y_m.iter().filter(|v| v.is_finite()) {
+        counts[(bin(y) - lo) as usize] += 1;
+    }
+    counts
+        .into_iter()
+        .enumerate()
+        .map(|(i, n)| {
+            let b = (lo + i as i64) as f64;
+            (b * bin_m, (b + 1.0) * bin_m, n)
+        })
+        .collect()
+}
+
+/// `sections.csv` rows as text fields (empty radius for non-curves, empty for NaN).
+pub fn section_fields(rows: &[SectionRow]) -> Vec<Vec<String>> {
+    let f = |v: f64| {
+        if v.is_finite() {
+            format!("{v}")
+        } else {
+            String::new()
+        }
+    };
+    rows.iter()
+        .map(|r| {
+            vec![
+                r.segment.to_string(),
+                r.kind.to_string(),
+                r.radius_m.map_or(String::new(), f),
+                f(r.length_m),
+                r.wheel.clone(),
+                f(r.t_gamma_mean_n),
+                f(r.t_gamma_max_n),
+                f(r.mass_mg_per_lap),
+                f(r.share_of_wear),
+            ]
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    const LINE: &str = "name = \"t\"\n\
+        [[segment]]\ntype = \"straight\"\nlength_m = 100\n\
+        [[segment]]\ntype = \"clothoid\"\nlength_m = 50\n\
+        [[segment]]\ntype = \"curve\"\nlength_m = 200\nradius_m = 500\nsuperelevation_mm = 100\n\
+        [[segment]]\ntype = \"clothoid\"\nlength_m = 50\n\
+        [[segment]]\ntype = \"straight\"\nlength_m = 100\n";
+
+    /// A trace every metre of `track` (samples at s + 0.5 m), wheel 0 wearing 1 mg and Tγ = s
+    /// at each, wheel 1 twice that.
+    fn trace(track: &Track) -> LapTrace {
+        let s: Vec<f64> = (0..track.length_m() as usize)
+            .map(|i| i as f64 + 0.5)
+            .collect();
+        let mut t = LapTrace::new(s.clone(), vec![0.0; s.len()], 2, 1.0);
+        for (k, &x) in s.iter().enumerate() {
+            t.wheels[0][k].add(x, 1.0);
+            t.wheels[1][k].add(2.0 * x, 2.0);
+        }
+        t
+    }
+
+    /// Sections partition the samples: per wheel the masses sum to the lap total (exactly: the
+    /// sums are of small integers), the shares to 1, each segment holds its length in samples,
+    /// and the mean and max of Tγ = s are the segment's mid and last sample.
+    #[test]
+    fn sections_partition_the_lap() {
+        let track = Track::from_toml_str(LINE, Path::new("")).unwrap();
+        let rows = sections(&trace(&track), &track);
+        assert_eq!(rows.len(), 5 * 2);
+        for k in 0..2 {
+            let w: Vec<&SectionRow> = rows
+                .iter()
+                .filter(|r| r.wheel == wheel_label(0, k))
+                .collect();
+            let total: f64 = w.iter().map(|r| r.mass_mg_per_lap).sum();
+            assert_eq!(total, 500.0 * (k + 1) as f64);
+            let share: f64 = w.iter().map(|r| r.share_of_wear).sum();
+            assert!((share - 1.0).abs() < 1e-12, "shares sum to {share}");
+            for r in &w {
+                assert_eq!(r.mass_mg_per_lap, r.length_m * (k + 1) as f64);
+            }
+        }
+        let curve = &rows[4];
+        assert_eq!(
+            (curve.kind, curve.radius_m, curve.wheel.as_str()),
+            ("curve", Some(500.0), "1L")
+        );
+        // Samples 150.5 … 349.5: mean 250, max 349.5.
+        assert_eq!(curve.t_gamma_mean_n, 250.0);
+        assert_eq!(curve.t_gamma_max_n, 349.5);
+        assert_eq!(rows[0].radius_m, None);
+    }
+
+    /// A straight-only track gives one section per wheel holding all the wear; samples past the
+    /// end (a second lap) wrap onto it.
+    #[test]
+    fn straight_track_gives_one_section_per_wheel() {
+        let text = "name = \"s\"\n[[segment]]\ntype = \"straight\"\nlength_m = 40\n";
+        let track = Track::from_toml_str(text, Path::new("")).unwrap();
+        let s: Vec<f64> = (0..80).map(|i| i as f64).collect();
+        let mut t = LapTrace::new(s, vec![0.0; 80], 2, 2.0);
+        for k in 0..80 {
+            t.wheels[0][k].add(3.0, 0.25);
+            t.wheels[1][k].add(0.0, 0.0);
+        }
+        let rows = sections(&t, &track);
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[0].mass_mg_per_lap, 10.0);
+        assert_eq!(rows[0].share_of_wear, 1.0);
+        assert_eq!(t.t_gamma_mean_n(0), 3.0);
+        // A wheel that did not wear has no share rather than 0/0.
+        assert!(rows[1].share_of_wear.is_nan() && rows[1].mass_mg_per_lap == 0.0);
+        let f = section_fields(&rows);
+        assert_eq!(f[0][2], "");
+        assert_eq!(f[1][8], "");
+    }
+
+    /// The histogram holds every finite sample once, each inside its bin's edges (to 1e-15 m:
+    /// the edge k·w and the floor of y/w round independently), and the bins tile the range
+    /// without gaps (exact: neighbouring edges are the same product).
+    #[test]
+    fn histogram_counts_every_sample_in_its_bin() {
+        let y: Vec<f64> = (0..997)
+            .map(|i| 3e-3 * (0.013 * i as f64).sin() + 1e-3)
+            .collect();
+        let h = histogram(&y, 1e-4);
+        assert_eq!(h.iter().map(|b| b.2).sum::<usize>(), y.len());
+        for w in h.windows(2) {
+            assert_eq!(w[0].1, w[1].0);
+        }
+        for &v in &y {
+            let b = h.iter().find(|b| v >= b.0 - 1e-15 && v < b.1 + 1e-15);
+            assert!(b.is_some_and(|b| b.2 > 0), "{v} has no bin");
+        }
+        assert!(histogram(&[], 1e-4).is_empty());
+    }
+}
