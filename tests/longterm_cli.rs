@@ -45,6 +45,7 @@ fn summary_without_times(dir: &Path) -> serde_json::Value {
     let m = s.as_object_mut().unwrap();
     m.remove("wall_s");
     m.remove("session_wall_s");
+    m.remove("stage_wall_s");
     s
 }
 

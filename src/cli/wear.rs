@@ -457,6 +457,15 @@ pub fn run(a: WearArgs) -> anyhow::Result<()> {
                 last.wheels[0][1].max_depth_m * 1e3,
                 out.display()
             );
+            let t = &st.stage_s;
+            let pct = |x: f64| 100.0 * x / st.wall_s.max(f64::MIN_POSITIVE);
+            println!(
+                "where the time went: dynamics {:.0} %, wear (contact + law) {:.0} %, profile update {:.0} %, tables {:.0} %",
+                pct(t.dynamics_s),
+                pct(t.wear_s),
+                pct(t.profile_update_s),
+                pct(t.tables_s)
+            );
             if let Some((wheel, what)) = st.stopped_at_limit() {
                 println!(
                     "ended at a reprofiling limit: wheel {wheel} {what} at {:.1} km                      (--past-limits goes on)",

@@ -146,6 +146,7 @@ mod tests {
             evolution: vec![row(0.0, 28.0, 32.5, 10.8), row(27.08, 30.0, 30.0, 9.0)],
             wall_s: 0.0,
             dynamics_level: 0,
+            stage_s: Default::default(),
         };
         assert!(!st.finished());
         st.evolution.push(row(40.0, 36.5, 30.0, 9.0));

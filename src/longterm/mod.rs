@@ -28,4 +28,4 @@ pub use point_wear::{LoadedPoint, PointWear};
 pub use results::{write_results, write_results_as};
 pub use run::WearRun;
 pub use sections::{LapTrace, SampleWear, SectionRow, sections};
-pub use state::{EvolutionRow, ProfileData, RunState, WheelRow};
+pub use state::{EvolutionRow, ProfileData, RunState, StageSeconds, WheelRow};

@@ -245,6 +245,12 @@ pub fn write_results_as(
         "speed_mps": st.options.speed_mps,
         "step": st.options.step,
         "wall_s": st.wall_s,
+        "stage_wall_s": {
+            "dynamics": st.stage_s.dynamics_s,
+            "wear": st.stage_s.wear_s,
+            "profile_update": st.stage_s.profile_update_s,
+            "tables": st.stage_s.tables_s,
+        },
         "max_depth_mm": lr(&|s| per_wheel[s]["max_depth_mm"].clone()),
         "depth_convention": convention.name(),
         "max_depth_mm_normal": lr(&|s| per_wheel[s]["max_depth_mm_normal"].clone()),

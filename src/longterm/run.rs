@@ -177,6 +177,7 @@ impl WearRun {
             evolution: Vec::new(),
             wall_s: 0.0,
             dynamics_level: 0,
+            stage_s: Default::default(),
         };
         Self::resume(sc, state)
     }
@@ -655,19 +656,29 @@ impl WearRun {
         let accs = match method {
             Method::ClosedLoop => {
                 let (h, note, level) = self.dynamics(progress, self.state.dynamics_level)?;
+                self.state.stage_s.dynamics_s += start.elapsed().as_secs_f64();
                 self.state.dynamics_level = level;
                 retry = note;
-                self.accumulate_history(&h)?
+                let wear = Instant::now();
+                let accs = self.accumulate_history(&h)?;
+                self.state.stage_s.wear_s += wear.elapsed().as_secs_f64();
+                accs
             }
             Method::RealTime => {
                 self.prepare(progress)?;
+                self.state.stage_s.dynamics_s += start.elapsed().as_secs_f64();
                 return self.real_time_lap(progress, start);
             }
             _ => {
                 self.prepare(progress)?;
-                self.accumulate_classes()?
+                self.state.stage_s.dynamics_s += start.elapsed().as_secs_f64();
+                let wear = Instant::now();
+                let accs = self.accumulate_classes()?;
+                self.state.stage_s.wear_s += wear.elapsed().as_secs_f64();
+                accs
             }
         };
+        let update = Instant::now();
         let m = self.multiplier(&accs)?;
         let mut new = Vec::with_capacity(accs.len());
         let mut steps = Vec::with_capacity(accs.len());
@@ -686,6 +697,7 @@ impl WearRun {
             new.push([l, r]);
             steps.push(st);
         }
+        self.state.stage_s.profile_update_s += update.elapsed().as_secs_f64();
         self.finish_update(new, m, &steps, start)?;
         let row = self.state.evolution.last_mut().expect("just pushed");
         row.dynamics_fallback = retry;
@@ -699,6 +711,7 @@ impl WearRun {
         steps: &[[f64; 2]],
         start: Instant,
     ) -> Result<&EvolutionRow, LongtermError> {
+        let tables = Instant::now();
         let wheels = Self::wheelsets(&self.sc, &new)?;
         let it = self.state.iteration + 1;
         let for_dynamics = self.state.options.method == Method::ClosedLoop;
@@ -716,6 +729,7 @@ impl WearRun {
             .map(|p| [ProfileData::of(&p[0]), ProfileData::of(&p[1])])
             .collect();
         let row = self.row(it, m, steps)?;
+        self.state.stage_s.tables_s += tables.elapsed().as_secs_f64();
         self.state.evolution.push(row);
         self.state.wall_s += start.elapsed().as_secs_f64();
         Ok(self.state.evolution.last().expect("just pushed"))
@@ -773,7 +787,10 @@ impl WearRun {
         start: Instant,
     ) -> Result<&EvolutionRow, LongtermError> {
         let h = self.history.take().expect("prepared");
+        let wear = Instant::now();
         let r = self.real_time_samples(&h, progress);
+        // Real-time updates the profile after every sample: the wear and the updates together.
+        self.state.stage_s.wear_s += wear.elapsed().as_secs_f64();
         self.history = Some(h);
         let (new, frac) = r?;
         let steps: Vec<[f64; 2]> = new

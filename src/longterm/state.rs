@@ -116,6 +116,22 @@ pub struct RunState {
     /// would mostly fail the same way; starting there saves the failed attempts.
     #[serde(default)]
     pub dynamics_level: usize,
+    /// Wall time by stage of the loop (s), summed over resumed sessions (older checkpoints: 0).
+    #[serde(default)]
+    pub stage_s: StageSeconds,
+}
+
+/// Where a wear run's wall time goes, stage by stage of [`super::WearRun::step`] (s).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StageSeconds {
+    /// The dynamics: the closed loop's laps, the other methods' one pass (with its fallbacks).
+    pub dynamics_s: f64,
+    /// Contact patches and the wear law over the lap's samples or classes (the wear stage).
+    pub wear_s: f64,
+    /// Multiplying, smoothing and removing the accumulated depth from the profiles.
+    pub profile_update_s: f64,
+    /// Rebuilding the contact geometry tables of the worn profiles, gauges and conicity.
+    pub tables_s: f64,
 }
 
 impl RunState {
