@@ -1,6 +1,8 @@
 //! Reports: figures drawn with plotters to PNG and SVG (no system libraries), and the report index.
 
+pub mod class_figures;
 pub mod figure;
+pub mod seed;
 pub mod study;
 pub mod study_figures;
 pub mod wear_figures;

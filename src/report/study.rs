@@ -93,11 +93,11 @@ const STATIC_FIGURES: &[(&str, &str, &str)] = &[
 ];
 
 /// A page section: heading, figures (stem, caption), tables (title, csv path).
-struct Section {
-    heading: String,
-    text: String,
-    figures: Vec<(String, String)>,
-    tables: Vec<(String, String)>,
+pub(crate) struct Section {
+    pub(crate) heading: String,
+    pub(crate) text: String,
+    pub(crate) figures: Vec<(String, String)>,
+    pub(crate) tables: Vec<(String, String)>,
 }
 
 /// Writes the report of the study in `dir` (plan `plan`, study file `study_text`; `meta`:
@@ -264,6 +264,9 @@ pub fn write_study_report(
             figures,
             tables,
         });
+    }
+    if let Some(path) = &plan.report.seed_table {
+        sections.push(super::seed::section(dir, path, plan, &results)?);
     }
     // Study-wide tables and the class populations.
     let mut tables = Vec::new();
@@ -432,12 +435,9 @@ pub fn write_study_report(
                     .map(|r| (s.label.as_str(), r))
             })
             .collect();
-        if let Some(stem) = figs::classes(&fig_dir, &with)? {
+        for (stem, caption) in super::class_figures::classes(&fig_dir, &with)? {
             out.figures.push(format!("figures/{stem}"));
-            figures.push((
-                format!("figures/{stem}"),
-                "Class populations (leading wheelset)".to_string(),
-            ));
+            figures.push((format!("figures/{stem}"), caption));
         }
     }
     sections.push(Section {

@@ -1,7 +1,7 @@
 //! The figures of a study report (SPEC §8), drawn from the runs' stored results: per comparison
 //! group the wear depth per run, new versus worn profiles, the evolution of maximum depth,
 //! conicity, Sd, Sh and qR with distance, and the trend of depth, Error% and wall time against the
-//! varied quantity; over the study the class populations of methods II–IV.
+//! varied quantity (the class figures are in `class_figures`).
 
 use super::figure::{Figure, FigureError, Panel, Series, Style, save};
 use crate::study::{GroupPlan, RunResult};
@@ -173,33 +173,4 @@ pub fn trend(dir: &Path, g: &GroupPlan, runs: &[Drawn]) -> Result<Option<String>
     let stem = format!("{}_trend", g.name);
     save(&fig, dir, &stem)?;
     Ok(Some(stem))
-}
-
-/// Class populations of the leading wheelset, one series per run that used classes (figure
-/// `classes`).
-pub fn classes(dir: &Path, runs: &[(&str, &RunResult)]) -> Result<Option<String>, FigureError> {
-    let mut p = Panel::new(
-        "lateral displacement Y of the class, leading wheelset (mm)",
-        "samples in the class",
-    );
-    for (i, (label, r)) in runs.iter().enumerate() {
-        let pts: Vec<(f64, f64)> = r
-            .classes
-            .iter()
-            .filter(|c| c.len() >= 6 && c[1] == 1.0)
-            .map(|c| (c[4], c[5]))
-            .collect();
-        if !pts.is_empty() {
-            p.series.push(Series::points(label, pts).colored(i));
-        }
-    }
-    if p.series.is_empty() {
-        return Ok(None);
-    }
-    save(
-        &Figure::new("Class populations of methods II–IV", p),
-        dir,
-        "classes",
-    )?;
-    Ok(Some("classes".into()))
 }

@@ -10,7 +10,7 @@ pub mod results;
 pub use plan::{
     GroupPlan, Member, Plan, ReportSelection, RunSpec, in_shard, parse_shard, parse_study,
 };
-pub use results::{RunResult, WheelCurve, error_percent, load_run};
+pub use results::{RunResult, SectionResult, WheelCurve, error_percent, load_run};
 
 /// What can go wrong with a study.
 #[derive(Debug, thiserror::Error)]

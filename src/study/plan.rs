@@ -69,6 +69,10 @@ pub struct ReportSelection {
     pub figures: Option<Vec<String>>,
     /// Table names.
     pub tables: Option<Vec<String>>,
+    /// A published table to set beside the results (CSV, path relative to the working
+    /// directory; see `report::seed`), e.g. `reports/seed_table4.csv`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed_table: Option<String>,
 }
 
 /// Figure names a study can ask for.

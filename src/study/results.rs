@@ -1,6 +1,6 @@
 //! A finished wear run's stored results read back from its folder (what `wheelwear wear` wrote:
 //! `summary.json`, `wear_*.csv`, `profile_*.csv`, `profile_new_*.csv`, `evolution.csv`,
-//! `classes.csv`), and the worn-area error of SPEC §7 between two runs:
+//! `classes.csv`, `lateral.csv`, `sections.csv`), and the worn-area error of SPEC §7 between two runs:
 //! `Error% = (Σ_j D_m,j − Σ_j D_ref,j) / Σ_j D_ref,j × 100`, the sums over the profile grid j.
 
 use super::StudyError;
@@ -32,8 +32,55 @@ pub struct RunResult {
     pub evolution_columns: Vec<String>,
     /// `evolution.csv` rows.
     pub evolution: Vec<Vec<f64>>,
-    /// `classes.csv` rows (class, wheelset, y_min, y_max, y, count), methods I–IV.
+    /// `classes.csv` rows (class, wheelset, y_min, y_max, y, count, then Tγ and share of the
+    /// wear per side when written), methods I–IV.
     pub classes: Vec<Vec<f64>>,
+    /// `lateral.csv` rows (wheelset, y_min_mm, y_max_mm, samples); empty for older runs.
+    pub lateral: Vec<Vec<f64>>,
+    /// `sections.csv` rows; empty for older runs.
+    pub sections: Vec<SectionResult>,
+}
+
+/// One row of a run's `sections.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionResult {
+    /// Segment number from 1.
+    pub segment: usize,
+    /// `straight`, `clothoid`, `curve`.
+    pub kind: String,
+    /// Signed curve radius (m).
+    pub radius_m: Option<f64>,
+    /// Segment length (m).
+    pub length_m: f64,
+    /// Wheel label.
+    pub wheel: String,
+    /// Mean Tγ (N).
+    pub t_gamma_mean_n: f64,
+    /// Mass per lap (mg).
+    pub mass_mg_per_lap: f64,
+    /// Share of the wheel's lap mass.
+    pub share_of_wear: f64,
+}
+
+fn read_sections(path: &Path) -> Result<Vec<SectionResult>, StudyError> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| err(path, e.to_string()))?;
+    let mut out = Vec::new();
+    for (i, rec) in r.records().enumerate() {
+        let rec = rec.map_err(|e| err(path, e.to_string()))?;
+        let f = |k: usize| rec.get(k).and_then(|x| x.trim().parse::<f64>().ok());
+        let bad = || err(path, format!("line {}: expected 9 fields", i + 2));
+        out.push(SectionResult {
+            segment: f(0).ok_or_else(bad)? as usize,
+            kind: rec.get(1).ok_or_else(bad)?.to_string(),
+            radius_m: f(2),
+            length_m: f(3).unwrap_or(f64::NAN),
+            wheel: rec.get(4).ok_or_else(bad)?.to_string(),
+            t_gamma_mean_n: f(5).unwrap_or(f64::NAN),
+            mass_mg_per_lap: f(7).unwrap_or(f64::NAN),
+            share_of_wear: f(8).unwrap_or(f64::NAN),
+        });
+    }
+    Ok(out)
 }
 
 impl RunResult {
@@ -134,6 +181,18 @@ pub fn load_run(dir: &Path) -> Result<RunResult, StudyError> {
     } else {
         Vec::new()
     };
+    let lp = dir.join("lateral.csv");
+    let lateral = if lp.exists() {
+        read_numbers(&lp)?.1
+    } else {
+        Vec::new()
+    };
+    let sp = dir.join("sections.csv");
+    let sections = if sp.exists() {
+        read_sections(&sp)?
+    } else {
+        Vec::new()
+    };
     Ok(RunResult {
         summary,
         depth,
@@ -142,6 +201,8 @@ pub fn load_run(dir: &Path) -> Result<RunResult, StudyError> {
         evolution_columns,
         evolution,
         classes,
+        lateral,
+        sections,
     })
 }
 
