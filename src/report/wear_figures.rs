@@ -7,7 +7,8 @@ use super::figure::{Figure, FigureError, Panel, Series, Style, save};
 use crate::longterm::{ClassState, LapTrace, wheel_label};
 use std::path::Path;
 
-/// Headroom above the data for the legend (fraction of the data's maximum).
+/// Least headroom above the data for the legend (fraction of the data's maximum), or 0.13
+/// per legend entry where that is more (a ~20 px line in a ~300 px panel).
 pub const LEGEND_HEADROOM: f64 = 0.45;
 
 /// A y range from 0 to the data's maximum plus room for a legend of `entries` lines.
@@ -19,7 +20,7 @@ pub fn with_headroom(max: f64, entries: usize) -> (f64, f64) {
     };
     (
         0.0,
-        top * (1.0 + LEGEND_HEADROOM.max(0.09 * entries as f64)),
+        top * (1.0 + LEGEND_HEADROOM.max(0.13 * entries as f64)),
     )
 }
 
