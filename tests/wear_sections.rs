@@ -167,3 +167,33 @@ fn class_method_and_straight_track_sections() {
     check_sums(&out, &s, 1);
     assert!(rows(&out).iter().all(|r| r.1 == "straight" && r.4 == 1.0));
 }
+
+/// Real-time over a tenth of a lap (every sample of the lap replayed, each rolling a tenth of
+/// its distance): its sections sum to its mass per lap (the recorded masses divided by the 0.1
+/// lap they cover), and that per-lap mass is the closed loop's on the same lap within 1 % (the
+/// two find their contacts differently — direct search at each sample's Y on a profile worn
+/// sample by sample, against the dynamics' table — and measure 0.04 % apart).
+#[test]
+fn real_time_sections_scale_to_a_lap() {
+    let dir = tempfile::tempdir().unwrap();
+    let rt = dir.path().join("rt");
+    let case = ["--track", "tracks/curve-r500.toml", "--distance-km"];
+    let s = run(
+        &[&case[..], &["0.062", "--method", "real-time"]].concat(),
+        &rt,
+    );
+    assert!((s["laps"].as_f64().unwrap() - 0.1).abs() < 1e-9);
+    check_sums(&rt, &s, 5);
+    let cl = dir.path().join("cl");
+    let c = run(&[&case[..], &["0.62", "--multiplier", "1"]].concat(), &cl);
+    for k in 0..2 {
+        let (a, b) = (
+            s["per_wheel"][k]["mass_mg_per_lap"].as_f64().unwrap(),
+            c["per_wheel"][k]["mass_mg_per_lap"].as_f64().unwrap(),
+        );
+        assert!(
+            (a - b).abs() <= 0.01 * b,
+            "wheel {k}: real-time {a}, closed loop {b}"
+        );
+    }
+}
