@@ -322,13 +322,16 @@ pub fn fastsim(
         let aj = dx * nx as f64 / 2.0;
         let wx = xi * inv_l1 - 2.0 * phi * y * half_inv_l3; // −d p_x/dx in adhesion
         let wy = eta * inv_l2;
-        let rigid_x = xi - phi * y; // rigid slip, x component (the y one is η + φx)
         let (mut px, mut py) = (0.0_f64, 0.0_f64);
         let mut x_prev = aj;
         let (mut sx, mut sy, mut sm) = (0.0, 0.0, 0.0);
-        // Strip energy balance (module doc): `work` = −Σ t·w_rigid, `shape` = Σ −t·s of the
-        // sliding cells as FASTSIM's step gives them (both per unit area, summed over cells).
-        let (mut work, mut shape) = (0.0, 0.0);
+        // `shape` = Σ −t·s of the sliding cells as FASTSIM's step gives them (per unit area,
+        // summed over the strip's cells); `first` the first sliding cell.
+        let mut shape = 0.0;
+        let mut first = row.end;
+        // L_w/h: the first cell's step from the leading edge is half a cell.
+        let k_cell = lw / dx;
+        let mut k_slip = 2.0 * k_cell;
         for e in row.clone() {
             let pn = ws.pressure_pa[e];
             let x = ws.x_m[e];
@@ -341,12 +344,12 @@ pub fn fastsim(
                 let f_scale = bound / mag2.sqrt();
                 px = tx * f_scale;
                 py = ty * f_scale;
-                let k_slip = lw / h;
                 ws.sliding[e] = true;
                 let (slx, sly) = (k_slip * (px - tx), k_slip * (py - ty));
                 ws.slip_x[e] = slx;
                 ws.slip_y[e] = sly;
                 shape -= px * slx + py * sly;
+                first = first.min(e);
             } else {
                 px = tx;
                 py = ty;
@@ -359,14 +362,17 @@ pub fn fastsim(
             sx += px;
             sy += py;
             sm += x * py - y * px;
-            work -= px * rigid_x + py * (eta + phi * x);
             x_prev = x;
+            k_slip = k_cell;
         }
+        // Strip energy balance (module doc): −Σ t·w with the rigid slip w = (ξ − φy, η + φx),
+        // which is the strip's own −(ξ·Fx + η·Fy + φ·Mz) per unit area.
+        let work = -(xi * sx + eta * sy + phi * sm);
         // The trailing cell's traction still has to fall to zero at the edge x = −a_j: its
         // elastic energy ½·L_w·|t|² per unit width is released there by slip.
         let t_last2 = px * px + py * py;
         let release = 0.5 * lw * t_last2 / dx;
-        distribute_strip_work(ws, row, work.max(0.0), shape, release, t_last2);
+        distribute_strip_work(ws, first..row.end, work.max(0.0), shape, release, t_last2);
         let da = dx * dy;
         f.fx_n += sx * da;
         f.fy_n += sy * da;
@@ -378,14 +384,15 @@ pub fn fastsim(
     Ok(f)
 }
 
-/// Scales strip `row`'s slips so that its frictional power Σ −t·s equals its energy balance
-/// `work` (both per unit area, summed over the strip's cells; module doc). The shape is
-/// FASTSIM's own: each sliding cell keeps its share of the strip's slip power `shape`, and the
-/// trailing cell also takes the edge release `release` along −t (its traction, of squared
-/// magnitude `t_last2`). Without any weight (all tractions zero) there is nothing to dissipate.
+/// Scales a strip's slips so that its frictional power Σ −t·s equals its energy balance
+/// `work` (both per unit area, summed over the strip's cells; module doc). `cells` runs from
+/// the strip's first sliding cell to its end (the trailing cell). The shape is FASTSIM's own:
+/// each sliding cell keeps its share of the strip's slip power `shape`, and the trailing cell
+/// also takes the edge release `release` along −t (its traction, of squared magnitude
+/// `t_last2`). Without any weight (all tractions zero) there is nothing to dissipate.
 fn distribute_strip_work(
     ws: &mut FastsimWorkspace,
-    row: Range<usize>,
+    cells: Range<usize>,
     work: f64,
     shape: f64,
     release: f64,
@@ -396,16 +403,20 @@ fn distribute_strip_work(
         return;
     }
     let scale = work / weights;
-    let last = row.end - 1;
-    for e in row {
-        if ws.sliding[e] {
-            ws.slip_x[e] *= scale;
-            ws.slip_y[e] *= scale;
+    let last = cells.end - 1;
+    let (sl, sx, sy) = (
+        &ws.sliding[cells.clone()],
+        &mut ws.slip_x[cells.clone()],
+        &mut ws.slip_y[cells],
+    );
+    for ((&s, x), y) in sl.iter().zip(sx.iter_mut()).zip(sy.iter_mut()) {
+        if s {
+            *x *= scale;
+            *y *= scale;
         }
     }
     if release > 0.0 {
-        let t = t_last2.sqrt();
-        let extra = scale * release / (t * t);
+        let extra = scale * release / t_last2;
         ws.slip_x[last] -= extra * ws.tx_pa[last];
         ws.slip_y[last] -= extra * ws.ty_pa[last];
     }
