@@ -4,6 +4,7 @@
 //! `ARCHITECTURE.md`: profiles → geometry → contact → wear, with track, vehicle and dynamics
 //! feeding the long-term wear loop, and reports at the end. SI units inside (m, N, s, kg, rad).
 
+pub mod builtin;
 pub mod contact;
 pub mod dynamics;
 pub mod geometry;

@@ -4,7 +4,8 @@
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use wheelwear::builtin::{Kind, resolve};
 use wheelwear::output::write_json;
 use wheelwear::report::{Figure, Panel, Series, Style, save};
 use wheelwear::track::{Channel, Irregularity, IrregularityOptions, Psd, spectrum, synthesize};
@@ -51,7 +52,7 @@ pub struct SynthArgs {
 /// Arguments of `wheelwear irregularity show`.
 #[derive(Debug, Args)]
 pub struct ShowArgs {
-    /// Measured-format CSV (s_m,lateral_mm,vertical_mm,crosslevel_mm,gauge_mm).
+    /// Measured-format CSV (s_m,lateral_mm,vertical_mm,crosslevel_mm,gauge_mm) or built-in name.
     pub file: PathBuf,
     /// Target spectrum to compare with (default: the file's `# psd = …` comment, if any).
     #[arg(long)]
@@ -121,7 +122,8 @@ fn synth(a: SynthArgs) -> anyhow::Result<()> {
 
 fn show(a: ShowArgs) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
-    let irr = Irregularity::from_csv(&a.file, &IrregularityOptions::default())?;
+    let path = resolve(Kind::Irregularity, &a.file.to_string_lossy(), Path::new(""))?;
+    let irr = Irregularity::from_csv(&path, &IrregularityOptions::default())?;
     for w in irr.warnings() {
         eprintln!("warning: {w}");
     }

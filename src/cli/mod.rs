@@ -1,8 +1,10 @@
 //! Command-line definitions (clap derive), one file per subcommand.
 
 mod contact;
+mod errors;
 mod geometry;
 mod irregularity;
+mod list;
 mod profile;
 mod scenario_args;
 mod simulate;
@@ -57,6 +59,8 @@ enum Command {
     Study(Box<study::StudyArgs>),
     /// Regenerate a study's report from its stored results (no recomputation).
     Report(study::ReportArgs),
+    /// List the built-in vehicles, tracks, irregularity records and studies (usable by name).
+    List(list::ListArgs),
 }
 
 /// Parses the command line, runs the command, reports errors on stderr with a non-zero exit code.
@@ -73,7 +77,7 @@ pub fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", errors::one_line(&e));
             ExitCode::FAILURE
         }
     }
@@ -93,6 +97,7 @@ fn run_command(command: Command) -> anyhow::Result<()> {
         Command::Wear(a) => wear::run(*a),
         Command::Study(a) => study::run(*a),
         Command::Report(a) => study::report(a),
+        Command::List(a) => list::run(a),
     }
 }
 

@@ -1,8 +1,8 @@
 //! Arguments shared by the commands that run the dynamics (`simulate`, `stability`, `wear`).
 
-use anyhow::Context;
 use clap::Args;
 use std::path::{Path, PathBuf};
+use wheelwear::builtin::{Kind, resolve};
 use wheelwear::dynamics::scenario::Scenario;
 use wheelwear::geometry::TableOptions;
 use wheelwear::track::{Irregularity, IrregularityOptions, Track};
@@ -10,13 +10,14 @@ use wheelwear::track::{Irregularity, IrregularityOptions, Track};
 /// Vehicle, track and contact settings.
 #[derive(Debug, Clone, Args)]
 pub struct ScenarioArgs {
-    /// Vehicle file (TOML; keys carry their units).
+    /// Vehicle file (TOML; keys carry their units) or built-in name (`wheelwear list`).
     #[arg(long, default_value = "vehicles/wheelset.toml")]
     pub vehicle: PathBuf,
-    /// Track file (TOML).
+    /// Track file (TOML) or built-in name (`wheelwear list`).
     #[arg(long, default_value = "tracks/reference-line.toml")]
     pub track: PathBuf,
-    /// Irregularity file (measured-format CSV, mm), or `none`; default: the track file's own.
+    /// Irregularity file (measured-format CSV, mm), built-in name, or `none`; default: the track
+    /// file's own.
     #[arg(long)]
     pub irregularities: Option<String>,
     /// Tangential contact model in the equations of motion: fastsim, linear, polach.
@@ -35,8 +36,8 @@ impl ScenarioArgs {
         if let Some(m) = &self.creep_model {
             sets.push(format!("contact.creep_model={m}"));
         }
-        let model = wheelwear::vehicle::load_vehicle(&self.vehicle, &sets)?;
-        let track = Track::from_file(&self.track)?;
+        let model = wheelwear::vehicle::load_vehicle(&self.vehicle_path()?, &sets)?;
+        let track = Track::from_file(&self.track_path()?)?;
         let irregularity = self.irregularity(&track)?;
         Ok(Scenario::new(
             model,
@@ -46,17 +47,34 @@ impl ScenarioArgs {
         )?)
     }
 
+    /// The vehicle file to read: `--vehicle` as a path, or the built-in it names.
+    pub fn vehicle_path(&self) -> anyhow::Result<PathBuf> {
+        Ok(resolve(
+            Kind::Vehicle,
+            &self.vehicle.to_string_lossy(),
+            Path::new(""),
+        )?)
+    }
+
+    /// The track file to read: `--track` as a path, or the built-in it names.
+    pub fn track_path(&self) -> anyhow::Result<PathBuf> {
+        Ok(resolve(
+            Kind::Track,
+            &self.track.to_string_lossy(),
+            Path::new(""),
+        )?)
+    }
+
     fn irregularity(&self, track: &Track) -> anyhow::Result<Option<Irregularity>> {
         let path: Option<PathBuf> = match self.irregularities.as_deref() {
             Some("none") => None,
-            Some(p) => Some(PathBuf::from(p)),
+            Some(p) => Some(resolve(Kind::Irregularity, p, Path::new(""))?),
             None => track.irregularity_path().map(Path::to_path_buf),
         };
         match path {
             None => Ok(None),
             Some(p) => {
-                let irr = Irregularity::from_csv(&p, &IrregularityOptions::default())
-                    .with_context(|| format!("reading irregularities {}", p.display()))?;
+                let irr = Irregularity::from_csv(&p, &IrregularityOptions::default())?;
                 for w in irr.warnings() {
                     eprintln!("warning: {w}");
                 }

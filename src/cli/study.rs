@@ -11,11 +11,12 @@ use serde_json::json;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+use wheelwear::builtin::{Kind, resolve};
 use wheelwear::output::write_atomic;
-use wheelwear::study::{Plan, RunSpec, in_shard, parse_shard, parse_study};
+use wheelwear::study::{Plan, RunSpec, in_shard, parse_shard, parse_study, resolve_plan_paths};
 
 /// The built-in default study (the README's main job).
-const DEFAULT_STUDY: &str = include_str!("../../reports/quick.toml");
+const DEFAULT_STUDY: &str = "quick";
 
 /// Arguments of `wheelwear study`.
 #[derive(Debug, Args)]
@@ -23,7 +24,7 @@ const DEFAULT_STUDY: &str = include_str!("../../reports/quick.toml");
 pub struct StudyArgs {
     #[command(subcommand)]
     command: Option<StudyCommand>,
-    /// Study file (TOML) [default: the built-in reports/quick.toml].
+    /// Study file (TOML) or built-in name (quick, paper, velocity, irregularity) [default: quick].
     file: Option<PathBuf>,
     /// Runs at the same time [default: one per core].
     #[arg(long)]
@@ -70,7 +71,7 @@ fn canonical(t: &toml::Table) -> Result<String, String> {
     let s: Settings = toml::Value::Table(t.clone())
         .try_into()
         .map_err(|e: toml::de::Error| e.to_string())?;
-    options(&s, 1000.0).map_err(|e| format!("{e:#}"))?;
+    options(&s, 1000.0).map_err(|e| super::errors::one_line(&e))?;
     serde_json::to_string(&s).map_err(|e| e.to_string())
 }
 
@@ -153,18 +154,22 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
         return merge(&dirs, out);
     }
     let start = std::time::Instant::now();
-    let (text, source) = match &a.file {
-        Some(f) => (
-            std::fs::read_to_string(f)
-                .with_context(|| format!("cannot read study {}", f.display()))?,
-            f.display().to_string(),
-        ),
-        None => (
-            DEFAULT_STUDY.to_string(),
-            "built-in default (reports/quick.toml)".to_string(),
-        ),
+    // A file, or a built-in by name (`quick`, `paper`, ...; `wheelwear list`); the default is
+    // the built-in quick study.
+    let path = match &a.file {
+        Some(f) => resolve(Kind::Study, &f.to_string_lossy(), Path::new(""))?,
+        None => wheelwear::builtin::by_name(Kind::Study, DEFAULT_STUDY)
+            .map(wheelwear::builtin::Builtin::path)
+            .context("the default study is not built in")?,
     };
-    let plan = parse_study(&text, &canonical).with_context(|| format!("study {source}"))?;
+    let text = wheelwear::builtin::read_to_string(&path)
+        .with_context(|| format!("cannot read {}", path.display()))?
+        .into_owned();
+    let source = path.display().to_string();
+    let mut plan = parse_study(&text, &canonical).with_context(|| format!("study {source}"))?;
+    // Relative paths in a study are relative to the study file's folder.
+    resolve_plan_paths(&mut plan, path.parent().unwrap_or(Path::new("")))
+        .with_context(|| format!("study {source}"))?;
     let shard = a.shard.as_deref().map(parse_shard).transpose()?;
     let jobs = a
         .jobs
@@ -276,7 +281,7 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
                 distance_m * 1e-3
             ),
             Err(e) => {
-                let msg = format!("{e:#}");
+                let msg = super::errors::one_line(e);
                 let _ = write_atomic(&dir.join("error.txt"), msg.as_bytes());
                 if let Ok(mut f) = failures.lock() {
                     f.push(format!("{}: {msg}", spec.id));

@@ -3,15 +3,19 @@
 
 use clap::Args;
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use wheelwear::builtin::{Kind, resolve};
 use wheelwear::output::{write_csv, write_json};
 use wheelwear::report::{Figure, Panel, Series, save};
 use wheelwear::track::Track;
 
+/// Most rows of track.csv (10 million: ~0.7 GB of text; a 1 mm step over 10 000 km of track).
+const MAX_ROWS: usize = 10_000_000;
+
 /// Arguments of `wheelwear track`.
 #[derive(Debug, Args)]
 pub struct TrackArgs {
-    /// Track layout file (TOML, see tracks/ and the README).
+    /// Track layout file (TOML, see tracks/ and the README) or built-in name (`wheelwear list`).
     pub file: PathBuf,
     /// Output directory.
     #[arg(long, default_value = "reports/out/track")]
@@ -28,9 +32,16 @@ pub fn run(a: TrackArgs) -> anyhow::Result<()> {
         "--step-m must be in (0, 1] m, got {}",
         a.step_m
     );
-    let t = Track::from_file(&a.file)?;
+    let path = resolve(Kind::Track, &a.file.to_string_lossy(), Path::new(""))?;
+    let t = Track::from_file(&path)?;
     let len = t.length_m();
-    let n = (len / a.step_m).ceil() as usize;
+    let rows = (len / a.step_m).ceil();
+    anyhow::ensure!(
+        rows <= MAX_ROWS as f64,
+        "--step-m {} m over the {len} m track gives {rows:e} rows in track.csv (at most {MAX_ROWS}): use a larger step",
+        a.step_m
+    );
+    let n = rows as usize;
     // The last row is the end of the lap itself (s = L), not the wrapped start.
     let pts: Vec<_> = (0..=n)
         .map(|i| {

@@ -34,10 +34,10 @@ const DEFAULT_MULTIPLIER: f64 = 100.0;
 #[derive(Debug, Clone, Default, PartialEq, Args, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Settings {
-    /// Vehicle file (TOML) [default: vehicles/y25.toml, the laden Y25 wagon].
+    /// Vehicle file (TOML) or built-in name [default: vehicles/y25.toml, the laden Y25 wagon].
     #[arg(long)]
     pub vehicle: Option<PathBuf>,
-    /// Track file (TOML) [default: tracks/reference-line.toml].
+    /// Track file (TOML) or built-in name [default: tracks/reference-line.toml].
     #[arg(long)]
     pub track: Option<PathBuf>,
     /// Speed (m/s) [default: 40].
@@ -161,7 +161,7 @@ fn read_config(path: &Path) -> anyhow::Result<Settings> {
 /// The track file with its rail inclination replaced.
 fn track_with_inclination(path: &Path, inclination: &str) -> anyhow::Result<Track> {
     parse_inclination(inclination)?;
-    let text = std::fs::read_to_string(path)
+    let text = wheelwear::builtin::read_to_string(path)
         .with_context(|| format!("cannot read track {}", path.display()))?;
     let mut table: toml::Table =
         toml::from_str(&text).with_context(|| format!("track {}", path.display()))?;
@@ -189,7 +189,7 @@ fn scenario(s: &Settings) -> anyhow::Result<Scenario> {
     match &s.inclination {
         None => Ok(sc),
         Some(inc) => {
-            let track = track_with_inclination(&args.track, inc)?;
+            let track = track_with_inclination(&args.track_path()?, inc)?;
             Ok(Scenario::new(
                 sc.model,
                 track,

@@ -239,7 +239,7 @@ fn z_points_down(pts: &[(f64, f64)], kind: ProfileKind) -> bool {
 impl Profile {
     /// Reads a profile file, choosing the format from the extension.
     pub fn read(path: &Path, kind: ProfileKind) -> Result<Self, ProfileError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ProfileError::Io {
+        let text = crate::builtin::read_to_string(path).map_err(|source| ProfileError::Io {
             path: path.to_path_buf(),
             source,
         })?;

@@ -4,9 +4,11 @@
 //! wheel, wall time). Running the plan (in parallel, sharded, resumable) is the command line's
 //! `wheelwear study`; the report is [`crate::report::study`].
 
+pub mod paths;
 pub mod plan;
 pub mod results;
 
+pub use paths::resolve_plan_paths;
 pub use plan::{
     GroupPlan, Member, Plan, ReportSelection, RunSpec, in_shard, parse_shard, parse_study,
 };

@@ -33,10 +33,11 @@ impl Irregularity {
     /// Reads a measured-format CSV (mm, `s_m` in m) and applies `opts`; warnings (missing or
     /// unknown columns) are kept in [`Irregularity::warnings`].
     pub fn from_csv(path: &Path, opts: &IrregularityOptions) -> Result<Self, IrregularityError> {
-        let text = std::fs::read_to_string(path).map_err(|source| IrregularityError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text =
+            crate::builtin::read_to_string(path).map_err(|source| IrregularityError::Io {
+                path: path.to_path_buf(),
+                source,
+            })?;
         Self::from_csv_str(&text, &path.display().to_string(), opts)
     }
 

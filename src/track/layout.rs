@@ -81,7 +81,7 @@ const BUCKET_M: f64 = 1.0;
 impl Track {
     /// Reads and validates a track file; relative paths inside it are taken from its directory.
     pub fn from_file(path: &Path) -> Result<Self, TrackError> {
-        let text = std::fs::read_to_string(path).map_err(|source| TrackError::Io {
+        let text = crate::builtin::read_to_string(path).map_err(|source| TrackError::Io {
             path: path.to_path_buf(),
             source,
         })?;
@@ -103,7 +103,9 @@ impl Track {
         let rail_profile = if builtin {
             p.rail_profile
         } else {
-            base.join(&p.rail_profile).display().to_string()
+            crate::builtin::join(base, &p.rail_profile)
+                .display()
+                .to_string()
         };
         let mut segments = p.segments;
         let nodes = super::plan::build(&mut segments);
@@ -135,7 +137,7 @@ impl Track {
             rail_centre_m,
             rail_inclination_rad: p.rail_inclination_rad,
             rail_profile,
-            irregularities: p.irregularities.map(|f| base.join(f)),
+            irregularities: p.irregularities.map(|f| crate::builtin::join(base, &f)),
             segments,
             starts_m,
             length_m,

@@ -58,7 +58,7 @@ pub enum ParamError {
 
 /// Reads a TOML file into a value tree.
 pub fn read_tree(path: &Path) -> Result<toml::Table, ParamError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ParamError::Io {
+    let text = crate::builtin::read_to_string(path).map_err(|source| ParamError::Io {
         path: path.to_path_buf(),
         source,
     })?;
