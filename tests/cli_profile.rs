@@ -1,11 +1,12 @@
 //! CLI runs of `wheelwear profile`: outputs, and every validation error reaching the user with
 //! a non-zero exit code and a message naming the file (and line where there is one).
 
+mod cli_common;
+
 use std::path::Path;
-use std::process::Command;
 
 fn wheelwear(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_wheelwear"))
+    cli_common::command()
         .args(args)
         .output()
         .expect("binary runs")

@@ -1,11 +1,12 @@
 //! CLI runs of `wheelwear contact`: the outputs exist, the figures decode, the summary is
 //! consistent with the element map, and bad input fails with a non-zero exit and a clear message.
 
+mod cli_common;
+
 use std::path::Path;
-use std::process::Command;
 
 fn wheelwear(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_wheelwear"))
+    cli_common::command()
         .args(args)
         .output()
         .expect("binary runs")

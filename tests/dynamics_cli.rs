@@ -1,9 +1,9 @@
 //! CLI runs of `wheelwear simulate` and `wheelwear stability`: outputs and bad input.
 
-use std::process::Command;
+mod cli_common;
 
 fn wheelwear(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_wheelwear"))
+    cli_common::command()
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .args(args)
         .output()

@@ -1,10 +1,10 @@
 //! CLI runs of `wheelwear geometry`: outputs for one and two inclinations, worn-profile files,
 //! and bad input reaching the user as a non-zero exit with a message naming the Y.
 
-use std::process::Command;
+mod cli_common;
 
 fn wheelwear(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_wheelwear"))
+    cli_common::command()
         .args(args)
         .output()
         .expect("binary runs")

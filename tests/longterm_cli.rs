@@ -3,11 +3,13 @@
 //! with a message naming the value; a derailment names iteration, distance and wheel and keeps
 //! the checkpoint. Short straight laps (100 m) keep each run well under a second of dynamics.
 
+mod cli_common;
+
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn wheelwear(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wheelwear"))
+    cli_common::command()
         .args(args)
         .output()
         .expect("binary runs")

@@ -6,6 +6,8 @@
 //! refused with the key named; the page renders in headless Chromium with no missing image
 //! (skipped, saying so, where Chromium is not installed).
 
+mod cli_common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
@@ -52,7 +54,7 @@ multiplier = [100, 200]
 "#;
 
 fn wheelwear(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wheelwear"))
+    cli_common::command()
         .args(args)
         .output()
         .expect("binary runs")

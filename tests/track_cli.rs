@@ -2,11 +2,12 @@
 //! reproducible from the documented commands, and errors reaching the user with a non-zero exit
 //! code and a message naming the file and the segment or line.
 
+mod cli_common;
+
 use std::path::Path;
-use std::process::Command;
 
 fn wheelwear(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_wheelwear"))
+    cli_common::command()
         .args(args)
         .output()
         .expect("binary runs")

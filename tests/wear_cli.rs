@@ -2,10 +2,10 @@
 //! SPEC law value, mass conservation between wear.csv and the summary, and errors exiting
 //! non-zero with the numbers in the message.
 
-use std::process::Command;
+mod cli_common;
 
 fn wheelwear(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_wheelwear"))
+    cli_common::command()
         .args(args)
         .output()
         .expect("binary runs")
