@@ -154,7 +154,8 @@ fn straight_running_is_centred_and_in_equilibrium() {
 fn critical_speed_rises_with_yaw_stiffness_and_falls_with_conicity() {
     let speeds: Vec<f64> = (1..=24).map(|k| 5.0 * k as f64).collect();
     let vc = |sc: &Scenario| {
-        critical_speed(&speeds, 0.5, &mut |v| linear_growth_rate(sc, v).unwrap())
+        critical_speed(&speeds, 0.5, &mut |v| linear_growth_rate(sc, v))
+            .unwrap()
             .unwrap_or(f64::INFINITY)
     };
     let soft = vc(&scenario(

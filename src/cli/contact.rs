@@ -10,7 +10,7 @@ use serde_json::{Value, json};
 use std::path::PathBuf;
 use wheelwear::contact::{
     Creepages, FastsimWorkspace, Forces, HertzPatch, KalkerCoefficients, Material,
-    PrincipalCurvatures, TangentialModel, fastsim, hertz_patch, kalker_coefficients,
+    PrincipalCurvatures, TangentialModel, fastsim, hertz_patch, try_kalker_coefficients,
 };
 use wheelwear::output::{write_csv, write_json};
 use wheelwear::report::{Figure, Heatmap, Panel, Series, Style, save};
@@ -145,7 +145,7 @@ pub fn solve(a: &ContactArgs) -> anyhow::Result<ContactSolution> {
     };
     Ok(ContactSolution {
         curvatures,
-        kalker: kalker_coefficients(patch.a_m / patch.b_m, material.poisson_ratio),
+        kalker: try_kalker_coefficients(patch.a_m / patch.b_m, material.poisson_ratio)?,
         patch,
         model,
         forces,

@@ -3,6 +3,35 @@
 //! anyhow's `{:#}` would repeat it; the OS error code and TOML's source excerpt are dropped, so
 //! the line names the input, the line/key and what is wrong, once.
 
+/// A command line clap refuses: help and version are printed as asked (exit 0); an error is
+/// one line `error: …` naming the flag and value, exit code 1 as for every other error (clap's
+/// own text spreads over lines and exits with 2).
+pub fn usage(e: &clap::Error) -> std::process::ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        let _ = e.print();
+        return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+            std::process::ExitCode::FAILURE
+        } else {
+            std::process::ExitCode::SUCCESS
+        };
+    }
+    let text = e.render().to_string();
+    let first = text
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty())
+        .unwrap_or("invalid command line");
+    let first = first.strip_prefix("error: ").unwrap_or(first);
+    eprintln!("error: {first} (see --help)");
+    std::process::ExitCode::FAILURE
+}
+
 /// One line for `e`: causes joined by `: `, a cause already in the text skipped.
 pub fn one_line(e: &anyhow::Error) -> String {
     let mut text = String::new();

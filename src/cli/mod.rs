@@ -13,6 +13,7 @@ mod stability_bifurcation;
 mod study;
 mod track;
 mod wear;
+mod wear_checks;
 mod wear_law;
 
 use clap::{Parser, Subcommand};
@@ -65,7 +66,10 @@ enum Command {
 
 /// Parses the command line, runs the command, reports errors on stderr with a non-zero exit code.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return errors::usage(&e),
+    };
     // FASTSIM's creep table is kept between runs (dynamics::creep_table_cache; results are
     // bitwise those of a cold table). WHEELWEAR_CACHE_DIR=off disables it.
     use wheelwear::dynamics::creep_table_cache as cache;

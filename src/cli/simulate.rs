@@ -48,11 +48,43 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         "--speed-mps must be in (0, 120] m/s, got {}",
         a.speed_mps
     );
-    anyhow::ensure!(a.sample_ms > 0.0, "--sample-ms must be > 0");
+    anyhow::ensure!(
+        a.sample_ms.is_finite() && a.sample_ms > 0.0 && a.sample_ms <= 1000.0,
+        "--sample-ms must be in (0, 1000] ms, got {}",
+        a.sample_ms
+    );
+    anyhow::ensure!(
+        a.laps.is_finite() && a.laps > 0.0,
+        "--laps must be > 0, got {}",
+        a.laps
+    );
+    anyhow::ensure!(
+        a.initial_lateral_mm.is_finite() && a.initial_lateral_mm.abs() <= 20.0,
+        "--initial-lateral-mm must be within ±20 mm, got {}",
+        a.initial_lateral_mm
+    );
+    anyhow::ensure!(
+        a.rtol.is_finite() && a.rtol > 0.0 && a.rtol < 1.0,
+        "--rtol must be in (0, 1), got {}",
+        a.rtol
+    );
     let start = std::time::Instant::now();
     let sc = a.scenario.scenario(&[])?;
     let distance = a.distance_m.unwrap_or(a.laps * sc.track.length_m());
-    anyhow::ensure!(distance > 0.0, "the distance must be > 0 m, got {distance}");
+    anyhow::ensure!(
+        distance.is_finite() && distance > 0.0,
+        "the distance must be > 0 m, got {distance}"
+    );
+    // The history keeps every sample (the library refuses more than MAX_SAMPLES too; checked
+    // here so no output is written for a run that cannot start).
+    let samples = distance / a.speed_mps / (a.sample_ms * 1e-3);
+    anyhow::ensure!(
+        samples <= wheelwear::dynamics::simulate::MAX_SAMPLES as f64,
+        "{distance} m at {} m/s sampled every {} ms is {samples:e} samples (at most {}): shorten the run or raise --sample-ms",
+        a.speed_mps,
+        a.sample_ms,
+        wheelwear::dynamics::simulate::MAX_SAMPLES
+    );
     let sys = sc.system(a.speed_mps, 0.0)?;
     let opts = RunOptions {
         distance_m: distance,

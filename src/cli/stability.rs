@@ -39,6 +39,9 @@ pub struct StabilityArgs {
     pub out: PathBuf,
 }
 
+/// Most speeds of a scan.
+const MAX_SPEEDS: usize = 10_000;
+
 /// Parses `from:to:step` (m/s).
 pub fn parse_speeds(text: &str) -> anyhow::Result<Vec<f64>> {
     let p: Vec<f64> = text
@@ -50,7 +53,14 @@ pub fn parse_speeds(text: &str) -> anyhow::Result<Vec<f64>> {
         p.len() == 3 && p[0] > 0.0 && p[1] > p[0] && p[2] > 0.0 && p[1] <= 120.0,
         "--speeds must be from:to:step with 0 < from < to ≤ 120 m/s and step > 0, got {text:?}"
     );
-    let n = ((p[1] - p[0]) / p[2]).floor() as usize;
+    // Each speed is an eigenvalue analysis: a step that asks for more is a typo, and once
+    // (1e-300) a capacity overflow.
+    let n = ((p[1] - p[0]) / p[2]).floor();
+    anyhow::ensure!(
+        n < MAX_SPEEDS as f64,
+        "--speeds {text:?} asks for {n:e} speeds (at most {MAX_SPEEDS}): use a larger step"
+    );
+    let n = n as usize;
     Ok((0..=n).map(|i| p[0] + i as f64 * p[2]).collect())
 }
 
@@ -76,6 +86,16 @@ fn straight_like(base: &wheelwear::track::Track) -> anyhow::Result<wheelwear::tr
 pub fn run(a: StabilityArgs) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
     let speeds = parse_speeds(&a.speeds)?;
+    anyhow::ensure!(
+        a.initial_lateral_mm.is_finite() && a.initial_lateral_mm.abs() <= 20.0,
+        "--initial-lateral-mm must be within ±20 mm, got {}",
+        a.initial_lateral_mm
+    );
+    anyhow::ensure!(
+        a.run_length_m.is_finite() && a.run_length_m > 0.0 && a.run_length_m <= 100_000.0,
+        "--run-length-m must be in (0, 100000] m (the straight is 100 km), got {}",
+        a.run_length_m
+    );
     let amplitudes = a
         .bifurcation_mm
         .as_deref()
@@ -86,13 +106,15 @@ pub fn run(a: StabilityArgs) -> anyhow::Result<()> {
     sc.irregularity = None;
     let pb = progress_bar(speeds.len() as u64, "linear stability", a.quiet);
     let mut table = Vec::new();
-    let mut growth = |v: f64| -> f64 { linear_growth_rate(&sc, v).unwrap_or(f64::NAN) };
+    // An error (or a NaN growth rate) is an error of the command, never a "stable" speed.
+    let mut growth = |v: f64| linear_growth_rate(&sc, v);
     for &v in &speeds {
-        table.push(vec![v, growth(v)]);
+        let g = growth(v).with_context(|| format!("linear stability at {v} m/s"))?;
+        table.push(vec![v, g]);
         pb.inc(1);
     }
     pb.finish_and_clear();
-    let vc = critical_speed(&speeds, 0.05, &mut growth);
+    let vc = critical_speed(&speeds, 0.05, &mut growth)?;
     let mut nonlinear = None;
     if !a.linear_only {
         // A limit cycle survives if, over the last quarter of a run from a large offset, some

@@ -41,6 +41,9 @@ pub struct StudyArgs {
     /// No progress display.
     #[arg(long)]
     quiet: bool,
+    /// Parse the study and resolve its files, print the plan's runs, run nothing.
+    #[arg(long)]
+    dry_run: bool,
     /// Stop every run after this many profile updates (checkpoints kept; continue with --resume).
     #[arg(long, value_name = "N", hide = true)]
     stop_after_updates: Option<u64>,
@@ -170,6 +173,13 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
     // Relative paths in a study are relative to the study file's folder.
     resolve_plan_paths(&mut plan, path.parent().unwrap_or(Path::new("")))
         .with_context(|| format!("study {source}"))?;
+    if a.dry_run {
+        println!("study {} ({source}): {} runs", plan.name, plan.runs.len());
+        for r in &plan.runs {
+            println!("  {} {}", r.id, toml::Value::Table(r.settings.clone()));
+        }
+        return Ok(());
+    }
     let shard = a.shard.as_deref().map(parse_shard).transpose()?;
     let jobs = a
         .jobs

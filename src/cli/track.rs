@@ -38,7 +38,7 @@ pub fn run(a: TrackArgs) -> anyhow::Result<()> {
     let rows = (len / a.step_m).ceil();
     anyhow::ensure!(
         rows <= MAX_ROWS as f64,
-        "--step-m {} m over the {len} m track gives {rows:e} rows in track.csv (at most {MAX_ROWS}): use a larger step",
+        "--step-m {:?} m over the {len} m track gives {rows:e} rows in track.csv (at most {MAX_ROWS}): use a larger step",
         a.step_m
     );
     let n = rows as usize;

@@ -35,6 +35,9 @@ pub struct WearLawArgs {
     pub out: PathBuf,
 }
 
+/// Largest `--max-t-gamma-n-per-mm2` (N/mm²): 10⁶ rows at 0.1 N/mm², far past any contact.
+const MAX_T_GAMMA_N_PER_MM2: f64 = 1.0e5;
+
 /// Drawing order: the published USFD branches first so the continuous policy draws over them.
 const LAWS: [&str; 4] = ["seed", "usfd-published", "usfd", "archard"];
 
@@ -80,14 +83,23 @@ fn law_figure(max_x: f64, pressure_pa: f64, slip_velocity_mps: f64, highlight: &
 /// `wheelwear wear-law`.
 pub fn run(a: WearLawArgs) -> anyhow::Result<()> {
     let law = WearLaw::from_name(&a.law)?;
+    // A row every 0.1 N/mm²: the bound keeps wear_law.csv under a million rows (a huge value
+    // once built an unbounded table in memory).
     anyhow::ensure!(
-        a.max_t_gamma_n_per_mm2.is_finite() && a.max_t_gamma_n_per_mm2 > 0.0,
-        "--max-t-gamma-n-per-mm2 must be > 0, got {}",
+        a.max_t_gamma_n_per_mm2.is_finite()
+            && a.max_t_gamma_n_per_mm2 > 0.0
+            && a.max_t_gamma_n_per_mm2 <= MAX_T_GAMMA_N_PER_MM2,
+        "--max-t-gamma-n-per-mm2 must be in (0, {MAX_T_GAMMA_N_PER_MM2}], got {:?}",
         a.max_t_gamma_n_per_mm2
     );
     anyhow::ensure!(
-        a.pressure_mpa.is_finite() && a.pressure_mpa >= 0.0,
-        "--pressure-mpa must be >= 0, got {}",
+        a.slip_velocity_mps.is_finite() && a.slip_velocity_mps >= 0.0,
+        "--slip-velocity-mps must be >= 0, got {}",
+        a.slip_velocity_mps
+    );
+    anyhow::ensure!(
+        a.pressure_mpa.is_finite() && a.pressure_mpa >= 0.0 && a.pressure_mpa <= 1.0e5,
+        "--pressure-mpa must be in [0, 100000] MPa, got {}",
         a.pressure_mpa
     );
     let p_pa = a.pressure_mpa * 1e6;

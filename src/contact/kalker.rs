@@ -103,7 +103,8 @@ pub const RATIO_CLAMP: (f64, f64) = (0.01, 100.0);
 fn locate_ln(a_over_b: f64) -> ((usize, f64, bool), f64) {
     let g = a_over_b.clamp(RATIO_CLAMP.0, RATIO_CLAMP.1);
     let x = g.ln();
-    // The first row above g (RATIO ascends; g is clamped, never NaN), by bisection.
+    // The first row above g (RATIO ascends), by bisection; a NaN g finds row 0 and t = NaN, so
+    // the coefficients are NaN.
     let k = match RATIO.partition_point(|&r| r <= g) {
         0 => 0,
         i if i == RATIO.len() => RATIO.len() - 2,
@@ -137,9 +138,27 @@ fn coefficient(col: &[[f64; 3]; 19], (k, t, out): (usize, f64, bool), nu: f64) -
     in_nu(c, nu)
 }
 
+/// [`kalker_coefficients`] for input that may be garbage: a NaN ratio or ν is an error.
+pub fn try_kalker_coefficients(
+    a_over_b: f64,
+    poisson_ratio: f64,
+) -> Result<KalkerCoefficients, super::ContactError> {
+    for (what, value) in [
+        ("ellipse axis ratio a/b", a_over_b),
+        ("Poisson's ratio", poisson_ratio),
+    ] {
+        if value.is_nan() {
+            return Err(super::ContactError::NonFinite { what, value });
+        }
+    }
+    Ok(kalker_coefficients(a_over_b, poisson_ratio))
+}
+
 /// Kalker's C11, C22, C23, C33 for the ellipse ratio a/b (rolling/lateral) and Poisson's ratio
-/// ν ∈ [0, 0.5]. Non-finite or non-positive a/b is treated as the clamp limit; ν is clamped to
-/// [0, 0.5] (validated upstream by [`super::Material`]).
+/// ν ∈ [0, 0.5]. A ratio beyond [`RATIO_CLAMP`] (±∞ and 0 included) is treated as the clamp
+/// limit; ν is clamped to [0, 0.5] (validated upstream by [`super::Material`]). A NaN ratio or ν
+/// gives NaN coefficients — never a plausible value; [`try_kalker_coefficients`] makes it an
+/// error.
 pub fn kalker_coefficients(a_over_b: f64, poisson_ratio: f64) -> KalkerCoefficients {
     let (at, nu) = table_point(a_over_b, poisson_ratio);
     KalkerCoefficients {
@@ -156,15 +175,15 @@ pub fn kalker_creep_coefficients(a_over_b: f64, poisson_ratio: f64) -> [f64; 3] 
     kalker_creep_coefficients_ln(a_over_b, poisson_ratio).0
 }
 
-/// [`kalker_creep_coefficients`], and ln of the ratio as sanitised and clamped to
+/// [`kalker_creep_coefficients`], and ln of the ratio as clamped to
 /// [`RATIO_CLAMP`]: the logarithm the lookup takes anyway, for a caller that needs it too.
 pub fn kalker_creep_coefficients_ln(a_over_b: f64, poisson_ratio: f64) -> ([f64; 3], f64) {
     let (at, ln_g, nu) = table_point_ln(a_over_b, poisson_ratio);
     ([&C11, &C22, &C23].map(|col| coefficient(col, at, nu)), ln_g)
 }
 
-/// Where the (sanitised) ratio falls in the table, and the clamped ν: NaN a/b reads as 1, NaN ν
-/// as 0.25.
+/// Where the ratio falls in the table, and the clamped ν (NaN stays NaN, so the coefficients
+/// are NaN: a NaN ratio once read as 1, a NaN ν as 0.25, plausible numbers from garbage).
 fn table_point(a_over_b: f64, poisson_ratio: f64) -> ((usize, f64, bool), f64) {
     let (at, _, nu) = table_point_ln(a_over_b, poisson_ratio);
     (at, nu)
@@ -172,13 +191,8 @@ fn table_point(a_over_b: f64, poisson_ratio: f64) -> ((usize, f64, bool), f64) {
 
 /// [`table_point`], and ln of the clamped ratio it located.
 fn table_point_ln(a_over_b: f64, poisson_ratio: f64) -> ((usize, f64, bool), f64, f64) {
-    let g = if a_over_b.is_nan() { 1.0 } else { a_over_b };
-    let nu = if poisson_ratio.is_nan() {
-        0.25
-    } else {
-        poisson_ratio.clamp(0.0, 0.5)
-    };
-    let (at, ln_g) = locate_ln(g);
+    let nu = poisson_ratio.clamp(0.0, 0.5);
+    let (at, ln_g) = locate_ln(a_over_b);
     (at, ln_g, nu)
 }
 

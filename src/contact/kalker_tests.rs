@@ -77,9 +77,23 @@ fn extrapolation_follows_thin_strip_asymptotics_and_clamps() {
     );
     let long = kalker_coefficients(20.0, 0.25);
     assert!(long.c11 > 11.7 && long.c22 > 12.8 && long.c23 > 14.6);
-    // Garbage in: finite, positive out (no panic).
-    let nan = kalker_coefficients(f64::NAN, f64::NAN);
-    assert!(nan.c11.is_finite() && nan.c11 > 0.0);
+    // Issue 20: a NaN ratio (or ν) read as 1 (0.25), a plausible number from garbage; now NaN
+    // out (no panic) and an error from the checked variant.
+    for (g, nu) in [(f64::NAN, 0.25), (1.0, f64::NAN), (f64::NAN, f64::NAN)] {
+        let nan = kalker_coefficients(g, nu);
+        assert!(
+            nan.c11.is_nan() && nan.c22.is_nan() && nan.c33.is_nan(),
+            "{g} {nu}"
+        );
+        let e = super::try_kalker_coefficients(g, nu)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("NaN"), "{e}");
+    }
+    assert_eq!(
+        super::try_kalker_coefficients(2.0, 0.28).unwrap(),
+        kalker_coefficients(2.0, 0.28)
+    );
 }
 
 /// The creep-only coefficients are the full set's c11, c22, c23 bit for bit, inside the table,
@@ -100,7 +114,7 @@ fn creep_coefficients_are_the_full_sets() {
 }
 
 /// The variant that also returns ln(a/b) gives the same coefficients bit for bit, and the
-/// logarithm of the ratio as clamped ([0.01, 100]; NaN reads as 1).
+/// logarithm of the ratio as clamped ([0.01, 100]; NaN stays NaN).
 #[test]
 fn creep_coefficients_with_ln_are_the_same_and_the_ln_is_of_the_clamped_ratio() {
     for g in [
@@ -119,12 +133,8 @@ fn creep_coefficients_with_ln_are_the_same_and_the_ln_is_of_the_clamped_ratio() 
             let (c, ln_g) = super::kalker_creep_coefficients_ln(g, nu);
             let direct = super::kalker_creep_coefficients(g, nu);
             assert_eq!(c.map(f64::to_bits), direct.map(f64::to_bits), "g = {g}");
-            let expect = if g.is_nan() {
-                0.0
-            } else {
-                g.clamp(0.01, 100.0).ln()
-            };
-            assert_eq!(ln_g, expect, "g = {g}");
+            let expect = g.clamp(0.01, 100.0).ln();
+            assert_eq!(ln_g.to_bits(), expect.to_bits(), "g = {g}");
         }
     }
 }

@@ -31,7 +31,7 @@ pub use fastsim::{FastsimWorkspace, Forces, fastsim};
 pub use hertz::{HertzPatch, PrincipalCurvatures, hertz_patch, normal_load_from_approach};
 pub use kalker::{
     KalkerCoefficients, kalker_coefficients, kalker_creep_coefficients,
-    kalker_creep_coefficients_ln,
+    kalker_creep_coefficients_ln, try_kalker_coefficients,
 };
 pub use material::Material;
 pub use model::{PolachParams, TangentialModel};

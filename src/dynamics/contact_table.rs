@@ -322,7 +322,21 @@ impl ContactTable {
         self.y_max_m
     }
 
-    /// Interpolated sample at Y (clamped to the table range), C¹ in Y. No allocation.
+    /// [`Self::lookup`] for a Y that may be NaN: a NaN Y is an error (the lookup alone would
+    /// return the first row, the −15 mm flange). No allocation.
+    pub fn try_lookup(&self, y_m: f64) -> Result<DynSample, ContactError> {
+        if y_m.is_nan() {
+            return Err(ContactError::NonFinite {
+                what: "lateral displacement Y of the contact-table lookup",
+                value: y_m,
+            });
+        }
+        Ok(self.lookup(y_m))
+    }
+
+    /// Interpolated sample at Y (clamped to the table range), C¹ in Y. No allocation. Y must not
+    /// be NaN (its callers reject NaN states first: `System::rhs` fails with
+    /// `RhsFailure::NonFinite`; [`Self::try_lookup`] checks).
     pub fn lookup(&self, y_m: f64) -> DynSample {
         let last = self.rows.len() - 1;
         let t = ((y_m + self.y_max_m) / self.step_m).clamp(0.0, last as f64);

@@ -128,3 +128,14 @@ fn new_profiles_keep_hertz_patches_and_the_bound_acts_only_on_the_conformal_trea
         );
     }
 }
+
+/// Issue 20: the lookup read a NaN Y as the −15 mm flange row, a plausible contact from a NaN
+/// state. The checked lookup says so; at a finite Y it is the lookup bit for bit.
+#[test]
+fn a_nan_lateral_displacement_is_an_error() {
+    let t = table();
+    let e = t.try_lookup(f64::NAN).unwrap_err().to_string();
+    assert!(e.contains("NaN") && e.contains("lateral"), "{e}");
+    let (a, b) = (t.try_lookup(2.5e-3).unwrap(), t.lookup(2.5e-3));
+    assert_eq!(a.z_m.to_bits(), b.z_m.to_bits());
+}

@@ -403,6 +403,9 @@ fn solver_err(sys: &System, t: f64, e: diffsol::error::DiffsolError) -> Dynamics
     }
 }
 
+/// Most samples of one run's history (~1 GB for the Y25 wagon; 2.8 h at the default 5 ms).
+pub const MAX_SAMPLES: usize = 2_000_000;
+
 /// Integrates the system over `opts.distance_m`; `progress` receives the fraction done.
 pub fn simulate(
     sys: &System,
@@ -444,6 +447,20 @@ pub fn simulate(
             sys,
             DynamicsError::Invalid(format!(
                 "distance ({} m) and sample interval ({} s) must be > 0",
+                opts.distance_m, opts.sample_interval_s
+            )),
+            result,
+            start,
+        ));
+    }
+    // The history keeps every sample: bound it before integrating (a 1e12 m run once asked
+    // for terabytes, a NaN or zero speed for an endless run).
+    let samples = t_end / opts.sample_interval_s;
+    if samples.is_nan() || samples > MAX_SAMPLES as f64 {
+        return Err(fail(
+            sys,
+            DynamicsError::Invalid(format!(
+                "{} m at {v} m/s sampled every {} s gives {samples:e} samples (at most {MAX_SAMPLES}): shorten the run or sample less often",
                 opts.distance_m, opts.sample_interval_s
             )),
             result,

@@ -97,31 +97,53 @@ pub fn max_real_part(a: &DMatrix<f64>) -> f64 {
 /// slider adds one (any slider position is an equilibrium while it sticks).
 pub const NEUTRAL_EIGENVALUE_1_PER_S: f64 = 1e-6;
 
+/// Errors of the stability analysis.
+#[derive(Debug, thiserror::Error)]
+pub enum StabilityError {
+    /// The scenario could not be set up at that speed.
+    #[error(transparent)]
+    Scenario(#[from] super::scenario::ScenarioError),
+    /// A growth rate is NaN: the eigenvalues could not be computed, or the state is not finite.
+    #[error(
+        "the linear growth rate at {speed_mps} m/s is NaN (eigenvalues not computed or the equations not finite there)"
+    )]
+    NotANumber {
+        /// Speed (m/s).
+        speed_mps: f64,
+    },
+}
+
 /// The lowest speed in `speeds` (increasing) at which `growth(V) > 0`, refined by bisection
 /// between the last stable and the first unstable speed to `tol_mps`; None if stable everywhere.
-pub fn critical_speed(
+/// An error of `growth`, or a NaN growth rate, is an error (a NaN once counted as stable).
+pub fn critical_speed<E: From<StabilityError>>(
     speeds: &[f64],
     tol_mps: f64,
-    growth: &mut dyn FnMut(f64) -> f64,
-) -> Option<f64> {
+    growth: &mut dyn FnMut(f64) -> Result<f64, E>,
+) -> Result<Option<f64>, E> {
+    let mut unstable = |v: f64| -> Result<bool, E> {
+        let g = growth(v)?;
+        if g.is_nan() {
+            return Err(StabilityError::NotANumber { speed_mps: v }.into());
+        }
+        Ok(g > 0.0)
+    };
     let mut prev: Option<f64> = None;
     for &v in speeds {
-        if growth(v) > 0.0 {
-            let Some(mut lo) = prev else { return Some(v) };
+        if unstable(v)? {
+            let Some(mut lo) = prev else {
+                return Ok(Some(v));
+            };
             let mut hi = v;
             while hi - lo > tol_mps {
                 let mid = 0.5 * (lo + hi);
-                if growth(mid) > 0.0 {
-                    hi = mid
-                } else {
-                    lo = mid
-                }
+                if unstable(mid)? { hi = mid } else { lo = mid }
             }
-            return Some(0.5 * (lo + hi));
+            return Ok(Some(0.5 * (lo + hi)));
         }
         prev = Some(v);
     }
-    None
+    Ok(None)
 }
 
 /// Finite-difference Jacobian of f at x (columns by forward differences with step h_i).
@@ -152,7 +174,7 @@ pub fn jacobian(
 pub fn linear_growth_rate(
     sc: &super::scenario::Scenario,
     speed_mps: f64,
-) -> Result<f64, super::scenario::ScenarioError> {
+) -> Result<f64, StabilityError> {
     let sys = sc.system(speed_mps, 0.0)?;
     let x0 = sys.initial_state(0.0);
     let n = x0.len();
@@ -169,12 +191,17 @@ pub fn linear_growth_rate(
         })
         .collect();
     let j = jacobian(n, &x0, &mut |x, dx| sys.rhs(x, 0.0, dx), &steps);
-    Ok(eigenvalues(&j).map_or(f64::NAN, |e| {
+    let rate = eigenvalues(&j).map_or(f64::NAN, |e| {
         e.iter()
             .filter(|c| c.norm() >= NEUTRAL_EIGENVALUE_1_PER_S)
             .map(|c| c.re)
             .fold(f64::NEG_INFINITY, f64::max)
-    }))
+    });
+    // A NaN in the Jacobian (f64::max drops NaN real parts) or no eigenvalues: an error.
+    if rate.is_nan() || j.iter().any(|x| !x.is_finite()) {
+        return Err(StabilityError::NotANumber { speed_mps });
+    }
+    Ok(rate)
 }
 
 #[cfg(test)]
@@ -224,7 +251,11 @@ mod tests {
     fn critical_speed_rises_with_yaw_stiffness_and_falls_with_conicity() {
         let speeds: Vec<f64> = (1..=300).map(|v| v as f64).collect();
         let vc = |w: WickensWheelset| {
-            critical_speed(&speeds, 0.01, &mut |v| w.max_real_part(v)).unwrap_or(f64::INFINITY)
+            critical_speed(&speeds, 0.01, &mut |v| {
+                Ok::<_, StabilityError>(w.max_real_part(v))
+            })
+            .unwrap()
+            .unwrap_or(f64::INFINITY)
         };
         let base = vc(wheelset());
         assert!(base.is_finite() && base > 1.0, "{base}");
@@ -240,5 +271,21 @@ mod tests {
                 ..wheelset()
             }) < base
         );
+    }
+
+    /// Issue 20: a NaN growth rate counted as stable (NaN > 0 is false), so a scan whose
+    /// eigenvalues failed reported "no critical speed". Now it is an error naming the speed,
+    /// and an error of the growth function stops the scan.
+    #[test]
+    fn a_nan_growth_rate_is_an_error_not_stable() {
+        let speeds = [10.0, 20.0, 30.0];
+        let e = critical_speed(&speeds, 0.1, &mut |v| {
+            Ok::<_, StabilityError>(if v > 15.0 { f64::NAN } else { -1.0 })
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("20 m/s"), "{e}");
+        let r: Result<Option<f64>, StabilityError> =
+            critical_speed(&speeds, 0.1, &mut |v| Ok(v - 25.0));
+        assert!((r.unwrap().unwrap() - 25.0).abs() <= 0.1);
     }
 }

@@ -524,7 +524,11 @@ impl<'a> System<'a> {
             let y_rel = pose[b][0] - irr.lateral_m;
             let ydot_rel = vel[b][0] - v * (irr_p.lateral_m - irr_m.lateral_m) / (2.0 * ds);
             let table = &self.tables[w];
-            if y_rel.abs() > table.y_max_m() {
+            // A NaN state is rejected here, before the table (whose lookup would read NaN as
+            // its first row, the −15 mm flange): one compare on the hot path.
+            if y_rel.is_nan() {
+                self.fail(RhsFailure::NonFinite);
+            } else if y_rel.abs() > table.y_max_m() {
                 self.fail(RhsFailure::BeyondFlange {
                     wheelset: w,
                     y_m: y_rel,

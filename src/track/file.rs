@@ -15,6 +15,9 @@ use serde::Deserialize;
 /// Largest superelevation accepted (mm): EN 13803 allows 180 mm on ballasted track; 200 mm is
 /// kept as the hard bound of the task so nothing physical is refused.
 pub const MAX_SUPERELEVATION_MM: f64 = 200.0;
+/// Longest track accepted (m): 10 000 km, more than any line a lap stands for; the segment
+/// search keeps an index entry per metre (a 1e12 m straight once asked for 4 TB).
+pub const MAX_LENGTH_M: f64 = 1.0e7;
 /// Smallest curve radius accepted (m): below ~50 m only tramways run; 10 m is a hard plausibility bound.
 pub const MIN_RADIUS_M: f64 = 10.0;
 
@@ -153,6 +156,13 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<ParsedTrack, TrackError> {
             }
         };
         rows.push((kind, r.length_m, curvature, superelevation_m, kind_text));
+    }
+    let total_m: f64 = rows.iter().map(|r| r.1).sum();
+    if total_m.is_nan() || total_m > MAX_LENGTH_M {
+        return Err(field(
+            "segment",
+            format!("the track is {total_m} m long, more than {MAX_LENGTH_M} m"),
+        ));
     }
     let mut segments = Vec::with_capacity(rows.len());
     let mut s = 0.0;

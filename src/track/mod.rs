@@ -20,7 +20,7 @@ pub mod spectrum;
 mod synth;
 
 pub use error::{IrregularityError, TrackError};
-pub use file::{MAX_SUPERELEVATION_MM, MIN_RADIUS_M};
+pub use file::{MAX_LENGTH_M, MAX_SUPERELEVATION_MM, MIN_RADIUS_M};
 pub use irregularity::Irregularity;
 pub use layout::{GRAVITY_MPS2, RAIL_CENTRE_OFFSET_M, Segment, SegmentKind, Track, TrackPoint};
 pub use psd::Psd;
