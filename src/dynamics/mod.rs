@@ -11,6 +11,7 @@ pub mod history;
 pub mod kinematics;
 pub mod lenoir;
 pub mod newton_lu;
+pub mod run_bounds;
 pub mod scenario;
 pub mod simulate;
 pub mod stability;

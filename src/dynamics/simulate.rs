@@ -403,8 +403,7 @@ fn solver_err(sys: &System, t: f64, e: diffsol::error::DiffsolError) -> Dynamics
     }
 }
 
-/// Most samples of one run's history (~1 GB for the Y25 wagon; 2.8 h at the default 5 ms).
-pub const MAX_SAMPLES: usize = 2_000_000;
+pub use super::run_bounds::MAX_SAMPLES;
 
 /// Integrates the system over `opts.distance_m`; `progress` receives the fraction done.
 pub fn simulate(
@@ -442,30 +441,8 @@ pub fn simulate(
         step_log: Vec::new(),
         timing: Timing::default(),
     };
-    if !(opts.distance_m > 0.0 && opts.sample_interval_s > 0.0) {
-        return Err(fail(
-            sys,
-            DynamicsError::Invalid(format!(
-                "distance ({} m) and sample interval ({} s) must be > 0",
-                opts.distance_m, opts.sample_interval_s
-            )),
-            result,
-            start,
-        ));
-    }
-    // The history keeps every sample: bound it before integrating (a 1e12 m run once asked
-    // for terabytes, a NaN or zero speed for an endless run).
-    let samples = t_end / opts.sample_interval_s;
-    if samples.is_nan() || samples > MAX_SAMPLES as f64 {
-        return Err(fail(
-            sys,
-            DynamicsError::Invalid(format!(
-                "{} m at {v} m/s sampled every {} s gives {samples:e} samples (at most {MAX_SAMPLES}): shorten the run or sample less often",
-                opts.distance_m, opts.sample_interval_s
-            )),
-            result,
-            start,
-        ));
+    if let Err(e) = super::run_bounds::check(opts.distance_m, v, opts.sample_interval_s) {
+        return Err(fail(sys, e, result, start));
     }
     let structure = Some(Structure::of(sys.model, &sys.layout));
     let fd = FdJacobian::new(atol.iter().map(|a| 1e3 * a).collect(), structure);
