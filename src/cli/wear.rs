@@ -201,7 +201,6 @@ fn scenario(s: &Settings) -> anyhow::Result<Scenario> {
 }
 
 pub(crate) fn options(s: &Settings, track_length_m: f64) -> anyhow::Result<LongtermOptions> {
-    super::wear_checks::check(s, track_length_m)?;
     let method = Method::from_name(s.method.as_deref().unwrap_or("closed-loop"))?;
     let step = match (s.multiplier, s.max_depth_step_mm, method) {
         (Some(m), _, _) => Step::Multiplier { laps: m },
@@ -247,6 +246,7 @@ pub(crate) fn options(s: &Settings, track_length_m: f64) -> anyhow::Result<Longt
         ..LongtermOptions::default()
     };
     o.validate()?;
+    super::wear_checks::check(s, track_length_m)?;
     Ok(o)
 }
 
