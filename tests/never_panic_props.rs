@@ -96,10 +96,12 @@ fn words(c: &Command, pick: usize, value: &str, out: &str) -> Vec<String> {
     w
 }
 
+/// A bad value, or `x<factor>`: the flag's ordinary value times a factor in [0.5, 2] (an
+/// accepted value that keeps the run short).
 fn values() -> impl Strategy<Value = String> {
     prop_oneof![
         4 => proptest::sample::select(BAD.to_vec()).prop_map(String::from),
-        1 => (1e-3f64..1e3).prop_map(|v| format!("{v}")),
+        1 => (0.5f64..2.0).prop_map(|v| format!("x{v}")),
     ]
 }
 
@@ -171,7 +173,7 @@ const SIMULATE: Command = Command {
         ("--initial-lateral-mm", "1"),
         ("--sample-ms", "5"),
         ("--rtol", "1e-4"),
-        ("--laps", ""),
+        ("--laps", "0.01"),
     ],
 };
 const STABILITY: Command = Command {
@@ -227,6 +229,16 @@ fn flags_case(c: &Command, name: &str, pick: usize, value: &str) -> Result<(), T
         return check(&dir, &words(c, usize::MAX, "", "o"), None);
     }
     let pick = pick % c.flags.len();
+    let scaled;
+    let value = match value.strip_prefix('x') {
+        Some(factor) => {
+            let f: f64 = factor.parse().unwrap();
+            let ordinary: f64 = c.flags[pick].1.parse().unwrap_or(1.0);
+            scaled = format!("{}", ordinary * f);
+            scaled.as_str()
+        }
+        None => value,
+    };
     // `--speeds` and `--band-m` take lists: test the value in each position.
     let value = match c.flags[pick].0 {
         "--speeds" => format!("10:{value}:5"),

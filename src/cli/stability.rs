@@ -109,7 +109,12 @@ pub fn run(a: StabilityArgs) -> anyhow::Result<()> {
     // An error (or a NaN growth rate) is an error of the command, never a "stable" speed.
     let mut growth = |v: f64| linear_growth_rate(&sc, v);
     for &v in &speeds {
-        let g = growth(v).with_context(|| format!("linear stability at {v} m/s"))?;
+        let g = growth(v).with_context(|| {
+            format!(
+                "linear stability of {} at {v} m/s",
+                a.scenario.vehicle.display()
+            )
+        })?;
         table.push(vec![v, g]);
         pb.inc(1);
     }

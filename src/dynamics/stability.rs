@@ -75,6 +75,11 @@ impl WickensWheelset {
 /// states, 1e4 1/s creep rates), on which nalgebra's unbalanced Schur iteration can cycle
 /// without end.
 pub fn eigenvalues(a: &DMatrix<f64>) -> Option<Vec<nalgebra::Complex<f64>>> {
+    // Balancing never ends on a matrix with inf, NaN or entries whose squares overflow (a
+    // 1e-300 kg·m² inertia in a garbled vehicle file): none then.
+    if a.iter().any(|x| x.is_nan() || x.abs() > 1e100) {
+        return None;
+    }
     let mut b = a.clone();
     nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
     let n = b.nrows();
@@ -191,14 +196,19 @@ pub fn linear_growth_rate(
         })
         .collect();
     let j = jacobian(n, &x0, &mut |x, dx| sys.rhs(x, 0.0, dx), &steps);
+    // A non-finite Jacobian (a 1e-300 kg·m² inertia divides to inf) is an error before the
+    // eigenvalues: balancing a matrix with inf or NaN in it never ends.
+    if j.iter().any(|x| !x.is_finite()) {
+        return Err(StabilityError::NotANumber { speed_mps });
+    }
     let rate = eigenvalues(&j).map_or(f64::NAN, |e| {
         e.iter()
             .filter(|c| c.norm() >= NEUTRAL_EIGENVALUE_1_PER_S)
             .map(|c| c.re)
             .fold(f64::NEG_INFINITY, f64::max)
     });
-    // A NaN in the Jacobian (f64::max drops NaN real parts) or no eigenvalues: an error.
-    if rate.is_nan() || j.iter().any(|x| !x.is_finite()) {
+    // No eigenvalues: an error.
+    if rate.is_nan() {
         return Err(StabilityError::NotANumber { speed_mps });
     }
     Ok(rate)

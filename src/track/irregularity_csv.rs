@@ -6,6 +6,9 @@
 use super::error::IrregularityError;
 use super::sample::Channel;
 
+/// Largest irregularity value accepted (mm).
+const MAX_IRREGULARITY_MM: f64 = 1000.0;
+
 /// What a file holds, in SI units, before processing.
 #[derive(Debug)]
 pub(crate) struct RawIrregularity {
@@ -108,6 +111,14 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<RawIrregularity, Irregular
             }
             match which {
                 None => s = x,
+                // A track irregularity is millimetres; beyond a metre it is garbage (and a
+                // 1e300 mm value once hung the figure's axis ticks).
+                Some(_) if x.abs() > MAX_IRREGULARITY_MM => {
+                    return Err(line_err(
+                        line_no,
+                        format!("value {f:?} mm is beyond ±{MAX_IRREGULARITY_MM} mm"),
+                    ));
+                }
                 Some(c) => v[*c] = x * 1e-3,
             }
         }
