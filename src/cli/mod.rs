@@ -1,8 +1,10 @@
 //! Command-line definitions (clap derive), one file per subcommand.
 
 mod contact;
+mod errors;
 mod geometry;
 mod irregularity;
+mod list;
 mod profile;
 mod scenario_args;
 mod simulate;
@@ -11,6 +13,7 @@ mod stability_bifurcation;
 mod study;
 mod track;
 mod wear;
+mod wear_checks;
 mod wear_law;
 
 use clap::{Parser, Subcommand};
@@ -57,11 +60,16 @@ enum Command {
     Study(Box<study::StudyArgs>),
     /// Regenerate a study's report from its stored results (no recomputation).
     Report(study::ReportArgs),
+    /// List the built-in vehicles, tracks, irregularity records and studies (usable by name).
+    List(list::ListArgs),
 }
 
 /// Parses the command line, runs the command, reports errors on stderr with a non-zero exit code.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return errors::usage(&e),
+    };
     // FASTSIM's creep table is kept between runs (dynamics::creep_table_cache; results are
     // bitwise those of a cold table). WHEELWEAR_CACHE_DIR=off disables it.
     use wheelwear::dynamics::creep_table_cache as cache;
@@ -73,7 +81,7 @@ pub fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", errors::one_line(&e));
             ExitCode::FAILURE
         }
     }
@@ -93,6 +101,7 @@ fn run_command(command: Command) -> anyhow::Result<()> {
         Command::Wear(a) => wear::run(*a),
         Command::Study(a) => study::run(*a),
         Command::Report(a) => study::report(a),
+        Command::List(a) => list::run(a),
     }
 }
 

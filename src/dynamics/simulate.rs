@@ -403,6 +403,8 @@ fn solver_err(sys: &System, t: f64, e: diffsol::error::DiffsolError) -> Dynamics
     }
 }
 
+pub use super::run_bounds::MAX_SAMPLES;
+
 /// Integrates the system over `opts.distance_m`; `progress` receives the fraction done.
 pub fn simulate(
     sys: &System,
@@ -439,16 +441,8 @@ pub fn simulate(
         step_log: Vec::new(),
         timing: Timing::default(),
     };
-    if !(opts.distance_m > 0.0 && opts.sample_interval_s > 0.0) {
-        return Err(fail(
-            sys,
-            DynamicsError::Invalid(format!(
-                "distance ({} m) and sample interval ({} s) must be > 0",
-                opts.distance_m, opts.sample_interval_s
-            )),
-            result,
-            start,
-        ));
+    if let Err(e) = super::run_bounds::check(opts.distance_m, v, opts.sample_interval_s) {
+        return Err(fail(sys, e, result, start));
     }
     let structure = Some(Structure::of(sys.model, &sys.layout));
     let fd = FdJacobian::new(atol.iter().map(|a| 1e3 * a).collect(), structure);

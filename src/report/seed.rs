@@ -20,7 +20,7 @@ pub(crate) fn section(
     results: &[Option<RunResult>],
 ) -> Result<Section, ReportError> {
     let heading = "The seed's Table 4 beside wheelwear (maximum depth per method)".to_string();
-    let seed = std::fs::read_to_string(path)
+    let seed = crate::builtin::read_to_string(std::path::Path::new(path))
         .map_err(|e| e.to_string())
         .and_then(|t| read_seed_table(&t));
     let seed = match seed {
