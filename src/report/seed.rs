@@ -236,7 +236,7 @@ fn paragraph(
     }
     if let Some((lo, hi)) = range(secant) {
         t += &format!(
-            "Depth convention: the vertical maxima are {:.1}–{:.1} % larger than the normal ones \
+            "Depth convention: the vertical maxima are {:.2}–{:.2} % larger than the normal ones \
              (1/cos δ at the deepest point), so the convention accounts for at most that much of \
              the difference. ",
             (lo - 1.0) * 100.0,
@@ -271,7 +271,7 @@ fn paragraph(
             };
             if let Some(top) = top {
                 parts.push(format!(
-                    "on {wheel} curves and transitions ({:.0} % of the line) carry {:.0} % of the \
+                    "on wheel {wheel}, the curves and transitions ({:.0} % of the line) carry {:.0} % of the \
                      wear, most of it {} ({:.0} %, mean Tγ {:.0} N{})",
                     100.0 * curved_len / total_len.max(1e-9),
                     100.0 * curved_share,
