@@ -99,6 +99,11 @@ pub fn classes(
         let mut smax = 0.0f64;
         for (k, (_, method, r)) in members.iter().enumerate() {
             let segs = leading_classes(r);
+            if segs.len() <= 1 {
+                // Method I's one class holds all the wear: a 100 % line says nothing and would
+                // flatten the others' shares.
+                continue;
+            }
             smax = segs
                 .iter()
                 .map(|s| s.2)
