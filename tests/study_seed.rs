@@ -3,7 +3,7 @@
 //! ratio computed from the runs' own summaries, marks unknown published values as such, and the
 //! page carries the generated paragraph; the class figure is drawn from the runs' `lateral.csv`.
 
-use std::process::Command;
+mod cli_common;
 
 const SEED: &str = "# test table\n\
 method,inclination,distance_km,max_depth_right_mm,max_depth_left_mm\n\
@@ -28,7 +28,7 @@ fn report_sets_the_seed_table_beside_the_runs() {
     let file = dir.path().join("study.toml");
     std::fs::write(&file, study).unwrap();
     let out = dir.path().join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_wheelwear"))
+    let o = cli_common::command()
         .args(["study", file.to_str().unwrap(), "--jobs", "2", "--out"])
         .arg(&out)
         .output()

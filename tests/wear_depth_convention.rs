@@ -3,10 +3,10 @@
 //! byte-identical to the default (normal) run's.
 
 use std::path::Path;
-use std::process::Command;
+mod cli_common;
 
 fn run(out: &Path, extra: &[&str]) -> serde_json::Value {
-    let o = Command::new(env!("CARGO_BIN_EXE_wheelwear"))
+    let o = cli_common::command()
         .args([
             "wear",
             "--vehicle",
@@ -56,7 +56,7 @@ fn vertical_depth_changes_only_the_reported_depth() {
         );
         assert!(dn > 0.0 && dv >= dn, "{side}: normal {dn}, vertical {dv}");
     }
-    let o = Command::new(env!("CARGO_BIN_EXE_wheelwear"))
+    let o = cli_common::command()
         .args(["wear", "--depth", "sideways", "--out"])
         .arg(dir.path().join("bad"))
         .output()

@@ -4,10 +4,10 @@
 //! the profile update, not the law's per-element sums).
 
 use std::path::Path;
-use std::process::Command;
+mod cli_common;
 
 fn run(args: &[&str], out: &Path) -> serde_json::Value {
-    let o = Command::new(env!("CARGO_BIN_EXE_wheelwear"))
+    let o = cli_common::command()
         .args([
             "wear",
             "--vehicle",

@@ -62,6 +62,11 @@ pub struct Creepages {
 }
 
 impl Creepages {
+    /// Creepages ξ, η (dimensionless) and spin φ (1/m).
+    pub const fn new(xi: f64, eta: f64, phi_per_m: f64) -> Self {
+        Self { xi, eta, phi_per_m }
+    }
+
     /// Checks that all three are finite.
     pub fn validate(&self) -> Result<(), ContactError> {
         finite("longitudinal creepage xi", self.xi)?;

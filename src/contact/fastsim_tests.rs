@@ -1,7 +1,9 @@
 use super::super::hertz::{PrincipalCurvatures, hertz_patch};
 use super::*;
 
-fn tread_patch() -> HertzPatch {
+/// The 100 kN tread patch of CONTACT's reference cases: wheel r = 0.46 m flat laterally, rail
+/// crown 0.3 m.
+pub(super) fn tread_patch() -> HertzPatch {
     let c = PrincipalCurvatures::from_geometry(0.46, 0.0, f64::INFINITY, 0.3).unwrap();
     hertz_patch(1e5, &c, &Material::default()).unwrap()
 }
@@ -10,14 +12,6 @@ fn run(patch: &HertzPatch, cr: Creepages, n: usize) -> (Forces, FastsimWorkspace
     let mut ws = FastsimWorkspace::new(n, n).unwrap();
     let f = fastsim(patch, &cr, 0.36, &Material::default(), &mut ws).unwrap();
     (f, ws)
-}
-
-fn creep(xi: f64, eta: f64, phi: f64) -> Creepages {
-    Creepages {
-        xi,
-        eta,
-        phi_per_m: phi,
-    }
 }
 
 /// No-slip limit: FASTSIM's flexibilities are fitted so the continuum equals Kalker's linear
@@ -32,7 +26,7 @@ fn no_slip_limit_equals_linear_kalker() {
     let gc2 = mat.shear_modulus_pa() * p.a_m * p.b_m;
     let n = 20;
     let expected = 1.0 + 1.0 / (2.0 * (n * n) as f64);
-    let (f, ws) = run(&p, creep(1e-6, 0.0, 0.0), n);
+    let (f, ws) = run(&p, Creepages::new(1e-6, 0.0, 0.0), n);
     assert!(
         ws.sliding().iter().all(|s| !s),
         "tiny creepage must not slide"
@@ -42,7 +36,7 @@ fn no_slip_limit_equals_linear_kalker() {
         (rx - expected).abs() < 1e-9 && (rx - 1.0).abs() < 0.02,
         "Fx ratio {rx}"
     );
-    let (f, _) = run(&p, creep(0.0, 1e-6, 0.0), n);
+    let (f, _) = run(&p, Creepages::new(0.0, 1e-6, 0.0), n);
     let ry = f.fy_n / (-gc2 * k.c22 * 1e-6);
     assert!((ry - expected).abs() < 1e-9, "Fy ratio {ry}");
     // Kalker's Mz–η coupling: the lateral traction builds up toward the trailing edge, so the
@@ -60,12 +54,12 @@ fn pure_spin_gives_lateral_force_and_moment_of_the_right_sign() {
     let k = kalker_coefficients(p.a_m / p.b_m, mat.poisson_ratio);
     let c = p.c_m();
     let phi = 1e-4;
-    let (f, _) = run(&p, creep(0.0, 0.0, phi), 40);
+    let (f, _) = run(&p, Creepages::new(0.0, 0.0, phi), 40);
     let lin = -mat.shear_modulus_pa() * c.powi(3) * k.c23 * phi;
     assert!(((f.fy_n - lin) / lin).abs() < 5e-3, "{} vs {lin}", f.fy_n);
     assert!(f.mz_nm < 0.0 && f.fx_n.abs() < 1e-9 * f.fy_n.abs());
     // Large spin (flange-like): still a negative lateral force, now saturating.
-    let (g, ws) = run(&p, creep(0.0, 0.0, 2.0), 20);
+    let (g, ws) = run(&p, Creepages::new(0.0, 0.0, 2.0), 20);
     assert!(g.fy_n < 0.0 && g.mz_nm < 0.0, "{g:?}");
     assert!(g.fy_n.abs() < 0.36 * p.normal_load_n && ws.slip_area_fraction() > 0.5);
 }
@@ -76,9 +70,9 @@ fn pure_spin_gives_lateral_force_and_moment_of_the_right_sign() {
 fn full_slip_force_is_mu_n() {
     let p = tread_patch();
     for cr in [
-        creep(0.5, 0.0, 0.0),
-        creep(0.0, -0.5, 0.0),
-        creep(0.3, 0.3, 0.1),
+        Creepages::new(0.5, 0.0, 0.0),
+        Creepages::new(0.0, -0.5, 0.0),
+        Creepages::new(0.3, 0.3, 0.1),
     ] {
         let (f, ws) = run(&p, cr, 20);
         let mag = f.fx_n.hypot(f.fy_n);
@@ -103,7 +97,7 @@ fn creep_force_curve_is_monotonic_and_saturates() {
     let mut frac_last = 0.0;
     for i in 0..60 {
         let xi = 1e-5 * 1.2f64.powi(i);
-        let (f, ws) = run(&p, creep(xi, 0.0, 0.0), 20);
+        let (f, ws) = run(&p, Creepages::new(xi, 0.0, 0.0), 20);
         let fx = -f.fx_n;
         // Strictly rising while any element adheres; flat (to rounding) once all slide.
         if ws.slip_area_fraction() < 1.0 {
@@ -169,7 +163,7 @@ fn partial_slip_converges_to_the_continuum_simplified_theory() {
     let mut prev_err = f64::INFINITY;
     let mut table = Vec::new();
     for n in [5, 10, 20, 40, 80] {
-        let (f, _) = run(&p, creep(xi, 0.0, 0.0), n);
+        let (f, _) = run(&p, Creepages::new(xi, 0.0, 0.0), n);
         let err = (f.fx_n - fx).abs() / fx.abs();
         table.push((n, f.fx_n, err));
         assert!(err < prev_err * 1.05, "no convergence at {n}: {table:?}");
@@ -185,10 +179,10 @@ fn partial_slip_converges_to_the_continuum_simplified_theory() {
 #[test]
 fn reversing_creepages_reverses_forces() {
     let p = tread_patch();
-    let base = creep(2e-3, -1.5e-3, 0.4);
+    let base = Creepages::new(2e-3, -1.5e-3, 0.4);
     let (f, _) = run(&p, base, 20);
-    let (g, _) = run(&p, creep(-base.xi, base.eta, base.phi_per_m), 20);
-    let (h, _) = run(&p, creep(base.xi, -base.eta, -base.phi_per_m), 20);
+    let (g, _) = run(&p, Creepages::new(-base.xi, base.eta, base.phi_per_m), 20);
+    let (h, _) = run(&p, Creepages::new(base.xi, -base.eta, -base.phi_per_m), 20);
     let tol = 1e-10 * f.fx_n.hypot(f.fy_n);
     assert!((f.fx_n + g.fx_n).abs() < tol && (f.fy_n - g.fy_n).abs() < tol);
     assert!((f.fx_n - h.fx_n).abs() < tol && (f.fy_n + h.fy_n).abs() < tol);
@@ -200,7 +194,7 @@ fn reversing_creepages_reverses_forces() {
 #[test]
 fn sliding_traction_opposes_slip_and_slip_tends_to_rigid_slip() {
     let p = tread_patch();
-    let (_, ws) = run(&p, creep(0.05, 0.02, 0.0), 20);
+    let (_, ws) = run(&p, Creepages::new(0.05, 0.02, 0.0), 20);
     for e in 0..ws.len() {
         if ws.sliding()[e] {
             let dot = ws.tx_pa()[e] * ws.slip_x()[e] + ws.ty_pa()[e] * ws.slip_y()[e];
@@ -211,7 +205,7 @@ fn sliding_traction_opposes_slip_and_slip_tends_to_rigid_slip() {
             assert_eq!((ws.slip_x()[e], ws.slip_y()[e]), (0.0, 0.0));
         }
     }
-    let (_, ws) = run(&p, creep(0.2, 0.0, 0.0), 20);
+    let (_, ws) = run(&p, Creepages::new(0.2, 0.0, 0.0), 20);
     let centre = ws.index(ws.ny() / 2, ws.nx() / 2);
     // The bound changes along the strip by O(μp/a·dx), so slip = ξ ± L1·Δbound/h ≈ 1 %.
     assert!(
@@ -227,14 +221,14 @@ fn bad_inputs_are_errors_and_zero_load_is_zero_force() {
     let p = tread_patch();
     let m = Material::default();
     let mut ws = FastsimWorkspace::new(20, 20).unwrap();
-    let c = creep(1e-3, 0.0, 0.0);
+    let c = Creepages::new(1e-3, 0.0, 0.0);
     for mu in [0.0, -0.1, f64::NAN] {
         assert!(matches!(
             fastsim(&p, &c, mu, &m, &mut ws),
             Err(ContactError::InvalidFriction { .. })
         ));
     }
-    let nan = creep(f64::NAN, 0.0, 0.0);
+    let nan = Creepages::new(f64::NAN, 0.0, 0.0);
     assert!(matches!(
         fastsim(&p, &nan, 0.3, &m, &mut ws),
         Err(ContactError::NonFinite { .. })
@@ -280,9 +274,9 @@ fn reused_workspace_gives_a_fresh_workspaces_results_bit_for_bit() {
         ..p1
     };
     let c = [
-        creep(1e-4, -2e-4, 0.2),
-        creep(3e-3, 1e-3, -1.5),
-        creep(-0.02, 0.0, 4.0),
+        Creepages::new(1e-4, -2e-4, 0.2),
+        Creepages::new(3e-3, 1e-3, -1.5),
+        Creepages::new(-0.02, 0.0, 4.0),
     ];
     let mut reused = FastsimWorkspace::new(12, 9).unwrap();
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();

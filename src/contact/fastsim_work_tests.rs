@@ -1,24 +1,10 @@
 //! The work identity of steady rolling (SPEC §3.3) and CONTACT's exact theory as independent
 //! references for FASTSIM's slip work.
 
-use super::super::hertz::{PrincipalCurvatures, hertz_patch};
+use super::tests::tread_patch;
 use super::*;
 
 const MU: f64 = 0.36;
-
-fn creep(xi: f64, eta: f64, phi: f64) -> Creepages {
-    Creepages {
-        xi,
-        eta,
-        phi_per_m: phi,
-    }
-}
-
-/// The patch of the CONTACT cases: 100 kN, wheel r = 0.46 m flat laterally, rail crown 0.3 m.
-fn contact_case_patch() -> HertzPatch {
-    let c = PrincipalCurvatures::from_geometry(0.46, 0.0, f64::INFINITY, 0.3).unwrap();
-    hertz_patch(1e5, &c, &Material::default()).unwrap()
-}
 
 struct Solved {
     forces: Forces,
@@ -44,12 +30,12 @@ fn solve(patch: &HertzPatch, cr: Creepages, n: usize) -> Solved {
 fn creepage_set(c_m: f64) -> Vec<Creepages> {
     let mut out = Vec::new();
     for s in [2e-4, 1e-3, 3e-3, 1e-2] {
-        out.push(creep(s, 0.0, 0.0));
-        out.push(creep(0.0, s, 0.0));
-        out.push(creep(0.0, 0.0, s / c_m));
-        out.push(creep(s, s / 3.0, 0.0));
-        out.push(creep(s, -s, 0.3 * s / c_m));
-        out.push(creep(0.7 * s, 0.0, 0.5 * s / c_m));
+        out.push(Creepages::new(s, 0.0, 0.0));
+        out.push(Creepages::new(0.0, s, 0.0));
+        out.push(Creepages::new(0.0, 0.0, s / c_m));
+        out.push(Creepages::new(s, s / 3.0, 0.0));
+        out.push(Creepages::new(s, -s, 0.3 * s / c_m));
+        out.push(Creepages::new(0.7 * s, 0.0, 0.5 * s / c_m));
     }
     out
 }
@@ -104,8 +90,8 @@ fn friction_work_equals_creep_force_work() {
 /// identity still holds: |F| > 0.9 μN here.
 #[test]
 fn friction_work_near_saturation_is_the_sliding_work() {
-    let patch = contact_case_patch();
-    let cr = creep(0.02, 0.01, 0.0);
+    let patch = tread_patch();
+    let cr = Creepages::new(0.02, 0.01, 0.0);
     let s = solve(&patch, cr, 20);
     let f = s.forces.fx_n.hypot(s.forces.fy_n);
     assert!(f > 0.9 * MU * 1e5, "{f}");
@@ -138,7 +124,7 @@ fn references() -> Vec<Reference> {
             let v = |i: usize| c[i].parse::<f64>().unwrap();
             Reference {
                 case: c[0].parse().unwrap(),
-                creep: creep(v(1), v(2), v(3)),
+                creep: Creepages::new(v(1), v(2), v(3)),
                 model: c[4].to_string(),
                 grid: c[5].to_string(),
                 fx_n: v(6),
@@ -165,7 +151,7 @@ fn references() -> Vec<Reference> {
 ///   dissipation is still half its limit, and ours is not zero).
 #[test]
 fn slip_work_and_forces_beside_contacts_exact_theory() {
-    let patch = contact_case_patch();
+    let patch = tread_patch();
     let refs = references();
     assert_eq!(refs.len(), 24);
     eprintln!(

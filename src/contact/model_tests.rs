@@ -6,14 +6,6 @@ fn patch() -> HertzPatch {
     hertz_patch(1e5, &c, &Material::default()).unwrap()
 }
 
-fn cr(xi: f64, eta: f64, phi: f64) -> Creepages {
-    Creepages {
-        xi,
-        eta,
-        phi_per_m: phi,
-    }
-}
-
 fn unit_polach() -> PolachParams {
     PolachParams {
         k_a: 1.0,
@@ -55,7 +47,7 @@ fn linear_matches_fastsim_for_tiny_creepage() {
     let p = patch();
     let m = Material::default();
     let mut ws = FastsimWorkspace::new(20, 20).unwrap();
-    let c = cr(1e-6, -2e-6, 0.0);
+    let c = Creepages::new(1e-6, -2e-6, 0.0);
     let l = TangentialModel::Linear
         .forces(&p, &c, 0.36, &m, &mut ws)
         .unwrap();
@@ -76,7 +68,11 @@ fn polach_reduces_to_linear_kalker_at_small_creepage() {
     let m = Material::default();
     let mut ws = FastsimWorkspace::new(4, 4).unwrap();
     let model = TangentialModel::Polach(unit_polach());
-    for c in [cr(1e-6, 0.0, 0.0), cr(0.0, 1e-6, 0.0), cr(0.0, 0.0, 1e-5)] {
+    for c in [
+        Creepages::new(1e-6, 0.0, 0.0),
+        Creepages::new(0.0, 1e-6, 0.0),
+        Creepages::new(0.0, 0.0, 1e-5),
+    ] {
         let l = TangentialModel::Linear
             .forces(&p, &c, 0.36, &m, &mut ws)
             .unwrap();
@@ -106,7 +102,7 @@ fn polach_saturates_at_falling_friction() {
     let dry = PolachParams::dry();
     let model = TangentialModel::Polach(dry);
     let f = model
-        .forces_at_speed(&p, &cr(1.0, 0.0, 0.0), 0.36, &m, &mut ws, 40.0)
+        .forces_at_speed(&p, &Creepages::new(1.0, 0.0, 0.0), 0.36, &m, &mut ws, 40.0)
         .unwrap();
     let mu = 0.36 * ((1.0 - dry.a_ratio) * (-dry.b_s_per_m * 40.0).exp() + dry.a_ratio);
     assert!(
@@ -117,7 +113,7 @@ fn polach_saturates_at_falling_friction() {
     let mut last = f64::INFINITY;
     for v in [0.0, 5.0, 10.0, 20.0, 40.0] {
         let g = model
-            .forces_at_speed(&p, &cr(0.02, 0.0, 0.0), 0.36, &m, &mut ws, v)
+            .forces_at_speed(&p, &Creepages::new(0.02, 0.0, 0.0), 0.36, &m, &mut ws, v)
             .unwrap();
         assert!(-g.fx_n < last);
         last = -g.fx_n;
@@ -131,7 +127,7 @@ fn every_model_is_odd_in_the_creepages() {
     let p = patch();
     let m = Material::default();
     let mut ws = FastsimWorkspace::new(20, 20).unwrap();
-    let base = cr(1e-3, 2e-3, 0.5);
+    let base = Creepages::new(1e-3, 2e-3, 0.5);
     for model in [
         TangentialModel::Linear,
         TangentialModel::Fastsim,
@@ -142,7 +138,7 @@ fn every_model_is_odd_in_the_creepages() {
         let gx = model
             .forces(
                 &p,
-                &cr(-base.xi, base.eta, base.phi_per_m),
+                &Creepages::new(-base.xi, base.eta, base.phi_per_m),
                 0.36,
                 &m,
                 &mut ws,
@@ -151,7 +147,7 @@ fn every_model_is_odd_in_the_creepages() {
         let gy = model
             .forces(
                 &p,
-                &cr(base.xi, -base.eta, -base.phi_per_m),
+                &Creepages::new(base.xi, -base.eta, -base.phi_per_m),
                 0.36,
                 &m,
                 &mut ws,
@@ -174,7 +170,7 @@ fn models_reject_bad_friction_and_parameters() {
         TangentialModel::Polach(PolachParams::dry()),
     ] {
         assert!(matches!(
-            model.forces(&p, &cr(1e-3, 0.0, 0.0), 0.0, &m, &mut ws),
+            model.forces(&p, &Creepages::new(1e-3, 0.0, 0.0), 0.0, &m, &mut ws),
             Err(ContactError::InvalidFriction { .. })
         ));
     }
@@ -183,7 +179,7 @@ fn models_reject_bad_friction_and_parameters() {
         ..PolachParams::dry()
     });
     let e = bad
-        .forces(&p, &cr(1e-3, 0.0, 0.0), 0.3, &m, &mut ws)
+        .forces(&p, &Creepages::new(1e-3, 0.0, 0.0), 0.3, &m, &mut ws)
         .unwrap_err();
     assert!(e.to_string().contains("k_A"), "{e}");
 }

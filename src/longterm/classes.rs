@@ -213,17 +213,25 @@ mod tests {
         }
     }
 
+    /// The four class methods.
+    const CLASS_METHODS: [Method; 4] = [
+        Method::Constant,
+        Method::FixedInterval,
+        Method::TimeClasses,
+        Method::LateralClasses,
+    ];
+
+    /// The Y of a lap of 203 samples sweeping ±1 mm unevenly (m).
+    fn sine_ys() -> Vec<f64> {
+        (0..203).map(|i| 1e-3 * (0.37 * i as f64).sin()).collect()
+    }
+
     /// Every method's classes hold every sample exactly once (the class weights sum to the lap).
     #[test]
     fn class_counts_sum_to_the_sample_count() {
-        let ys: Vec<f64> = (0..203).map(|i| 1e-3 * (0.37 * i as f64).sin()).collect();
+        let ys = sine_ys();
         let h = history(&ys);
-        for m in [
-            Method::Constant,
-            Method::FixedInterval,
-            Method::TimeClasses,
-            Method::LateralClasses,
-        ] {
+        for m in CLASS_METHODS {
             let c = build_classes(&h, 0, m, &ClassOptions::default(), 40.0);
             assert_eq!(c.iter().map(|c| c.count).sum::<usize>(), 203, "{m:?}");
         }
@@ -260,14 +268,9 @@ mod tests {
     /// same numbers, only grouped).
     #[test]
     fn class_of_samples_matches_the_classes() {
-        let ys: Vec<f64> = (0..203).map(|i| 1e-3 * (0.37 * i as f64).sin()).collect();
+        let ys = sine_ys();
         let h = history(&ys);
-        for m in [
-            Method::Constant,
-            Method::FixedInterval,
-            Method::TimeClasses,
-            Method::LateralClasses,
-        ] {
+        for m in CLASS_METHODS {
             let o = ClassOptions::default();
             let c = build_classes(&h, 0, m, &o, 40.0);
             let of = class_of_samples(&h, 0, m, &o);

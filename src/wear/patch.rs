@@ -70,7 +70,7 @@ pub struct ElementWear {
     pub rate_mg_per_mm2_m: f64,
     /// W_e = rate·A_e (mg/m rolled).
     pub mass_mg_per_m: f64,
-    /// Whether the element slides.
+    /// Whether the element dissipates (slides, or releases its strip's edge traction).
     pub sliding: bool,
     /// |γ| > 0.1.
     pub type3: bool,

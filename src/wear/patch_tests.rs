@@ -341,11 +341,7 @@ fn patch_mass_loss_converges_with_the_grid() {
         (2e-3, 0.0, 1.0),
     ];
     for (k, (xi, eta, phi)) in cases.into_iter().enumerate() {
-        let creep = Creepages {
-            xi,
-            eta,
-            phi_per_m: phi,
-        };
+        let creep = Creepages::new(xi, eta, phi);
         let mass = |n: usize| {
             let mut ws = FastsimWorkspace::new(n, n).unwrap();
             fastsim(&patch, &creep, 0.36, &mat, &mut ws).unwrap();
