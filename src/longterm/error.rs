@@ -56,6 +56,14 @@ pub enum LongtermError {
     /// Reading or writing a checkpoint or result.
     #[error("{0}")]
     Io(String),
+    /// A failure in one case of a mixed run (`mixed`).
+    #[error("case {case}: {error}")]
+    Case {
+        /// The case's name.
+        case: String,
+        /// What failed there.
+        error: Box<LongtermError>,
+    },
 }
 
 fn retried(retries: &str) -> String {

@@ -363,18 +363,47 @@ impl WearRun {
         }
         let start = Instant::now();
         let method = self.state.options.method;
-        let (accs, retry) = match strategy::of(method).lap_wear(self, progress, start)? {
-            LapWear::Accumulated { accs, note } => (accs, note),
-            LapWear::Updated => {
-                return Ok(self
-                    .state
-                    .evolution
-                    .last()
-                    .expect("the strategy pushed its row"));
-            }
-        };
+        match strategy::of(method).lap_wear(self, progress, start)? {
+            LapWear::Accumulated { accs, note } => self.apply(&accs, note, start),
+            LapWear::Updated => Ok(self
+                .state
+                .evolution
+                .last()
+                .expect("the strategy pushed its row")),
+        }
+    }
+
+    /// The closed loop's lap on the current profiles, accumulated but not applied: the wear of
+    /// one lap per wheel and the note of the fallback that ran it, if one did (a mixed run
+    /// weights several cases' laps before it applies their sum with [`Self::apply`]).
+    pub(super) fn closed_loop_lap(
+        &mut self,
+        progress: &mut dyn FnMut(f64),
+        start: Instant,
+    ) -> Result<(Vec<[WearAccumulator; 2]>, Option<String>), LongtermError> {
+        if self.state.options.method != Method::ClosedLoop {
+            return Err(LongtermError::Invalid(format!(
+                "a mixed run needs the closed loop, got {}",
+                self.state.options.method.name()
+            )));
+        }
+        match strategy::of(Method::ClosedLoop).lap_wear(self, progress, start)? {
+            LapWear::Accumulated { accs, note } => Ok((accs, note)),
+            LapWear::Updated => unreachable!("the closed loop leaves its wear to the loop"),
+        }
+    }
+
+    /// Applies one lap's accumulated wear `accs` (per wheelset, left and right, on the current
+    /// profiles): the update's laps m, the profiles updated, their tables rebuilt and the
+    /// evolution row pushed, with the fallback note `retry` of the lap.
+    pub(super) fn apply(
+        &mut self,
+        accs: &[[WearAccumulator; 2]],
+        retry: Option<String>,
+        start: Instant,
+    ) -> Result<&EvolutionRow, LongtermError> {
         let update = Instant::now();
-        let m = self.multiplier(&accs)?;
+        let m = self.multiplier(accs)?;
         let mut new = Vec::with_capacity(accs.len());
         let mut steps = Vec::with_capacity(accs.len());
         for (w, pair) in accs.iter().enumerate() {
@@ -428,6 +457,32 @@ impl WearRun {
         self.state.evolution.push(row);
         self.state.wall_s += start.elapsed().as_secs_f64();
         Ok(self.state.evolution.last().expect("just pushed"))
+    }
+
+    /// Takes the current profiles, iteration and distance of `leader` (a mixed run's first
+    /// case, which applied the update) and rebuilds this case's tables on them: a mixed run's
+    /// other cases run their next lap on the profiles the mix wore.
+    pub(super) fn follow(&mut self, leader: &WearRun) -> Result<(), LongtermError> {
+        let tables = Instant::now();
+        let new: Vec<[Profile; 2]> = leader
+            .sc
+            .wheels
+            .iter()
+            .map(|w| [w.left.clone(), w.right.clone()])
+            .collect();
+        let wheels = Self::wheelsets(&self.sc, &new)?;
+        let it = leader.state.iteration;
+        Self::set_fresh(&mut self.sc, wheels, it, leader.state.distance_m(), true)?;
+        self.state.iteration = it;
+        self.state.current = leader.state.current.clone();
+        self.state.stage_s.tables_s += tables.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// The closed loop's fallback level (how many attempts of the dynamics' chain the next lap
+    /// skips; a mixed run checkpoints it per case).
+    pub(super) fn dynamics_level(&self) -> usize {
+        self.state.dynamics_level
     }
 
     fn row(

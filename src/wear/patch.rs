@@ -370,6 +370,25 @@ impl WearAccumulator {
         Ok(mass)
     }
 
+    /// Adds `k` times what `other` accumulated (the same grid: both built on one profile at one
+    /// spacing), the mass with it — the weighted sum of several cases' wear on the same wheel.
+    pub fn add_scaled(&mut self, other: &WearAccumulator, k: f64) -> Result<(), WearError> {
+        check_len(other.depth_m.len(), self.depth_m.len())?;
+        if other.grid.dy_m != self.grid.dy_m || other.grid.y_m.first() != self.grid.y_m.first() {
+            return Err(WearError::InvalidParameter {
+                what: "grid spacing (m) of the accumulator added",
+                requirement: "the same grid (profile and spacing) as the sum's",
+                value: other.grid.dy_m,
+            });
+        }
+        self.depth_m
+            .iter_mut()
+            .zip(&other.depth_m)
+            .for_each(|(a, d)| *a += k * d);
+        self.mass_mg += k * other.mass_mg;
+        Ok(())
+    }
+
     accumulator_common!();
 }
 
