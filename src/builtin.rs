@@ -31,15 +31,18 @@ pub enum Kind {
     Study,
     /// A published reference table a study's report sets beside its results (CSV).
     Table,
+    /// A service profile of `wheelwear life` (TOML).
+    Service,
 }
 
 impl Kind {
     /// Every kind, in the order `wheelwear list` prints them.
-    pub const ALL: [Kind; 5] = [
+    pub const ALL: [Kind; 6] = [
         Kind::Vehicle,
         Kind::Track,
         Kind::Irregularity,
         Kind::Study,
+        Kind::Service,
         Kind::Table,
     ];
 
@@ -51,6 +54,7 @@ impl Kind {
             Kind::Irregularity => "irregularity record",
             Kind::Study => "study",
             Kind::Table => "reference table",
+            Kind::Service => "service profile",
         }
     }
 }
@@ -162,6 +166,12 @@ pub static BUILTINS: &[Builtin] = &[
         "irregularity",
         "reports/irregularity.toml",
         "wear with no, ERRI-low and ERRI-high irregularities, both inclinations, 13 000 km"
+    ),
+    builtin!(
+        Service,
+        "network",
+        "reports/network.toml",
+        "wheel life on a three-case network (reference line 40 m/s, R1000 line 30 m/s, straight 25 m/s), 8-member ensemble"
     ),
     builtin!(
         Table,

@@ -9,6 +9,7 @@ pub mod contact;
 pub mod dynamics;
 pub mod error_line;
 pub mod geometry;
+pub mod life;
 pub mod longterm;
 pub mod output;
 pub mod profile;

@@ -16,6 +16,7 @@ pub fn run(_: ListArgs) -> anyhow::Result<()> {
             Kind::Irregularity => "irregularity records (--irregularities NAME)",
             Kind::Study => "studies (wheelwear study NAME)",
             Kind::Table => "reference tables (a study's [report] seed_table)",
+            Kind::Service => "service profiles (wheelwear life)",
         };
         println!("{heading}:");
         for b in of_kind(kind) {

@@ -5,6 +5,7 @@ mod errors;
 mod geometry;
 mod geometry_elastic;
 mod irregularity;
+mod life;
 mod list;
 mod number;
 mod profile;
@@ -60,6 +61,11 @@ enum Command {
     /// write its report (index.html, index.md, figures, tables). Without FILE: the built-in
     /// default study (reports/quick.toml). `study merge DIR...` joins the shards of a study.
     Study(Box<study::StudyArgs>),
+    /// Wheel life on a network: a service profile's mix of cases run as one closed loop to the
+    /// first reprofiling limit, as an ensemble of members (irregularity realisations, friction,
+    /// wheel radii, parameters), sharded and resumable; median and P10–P90 life, fan charts.
+    /// Without FILE: the built-in profile `network`. `life merge DIR...` joins shards.
+    Life(Box<life::LifeArgs>),
     /// Regenerate a study's report from its stored results (no recomputation).
     Report(study::ReportArgs),
     /// List the built-in vehicles, tracks, irregularity records and studies (usable by name).
@@ -102,6 +108,7 @@ fn run_command(command: Command) -> anyhow::Result<()> {
         Command::WearLaw(a) => wear_law::run(a),
         Command::Wear(a) => wear::run(*a),
         Command::Study(a) => study::run(*a),
+        Command::Life(a) => life::run(*a),
         Command::Report(a) => study::report(a),
         Command::List(a) => list::run(a),
     }

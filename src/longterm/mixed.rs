@@ -73,6 +73,9 @@ pub struct MixState {
     pub case_stage_s: Vec<StageSeconds>,
 }
 
+/// One case's lap: its accumulated wear per wheelset (left, right) and its fallback note.
+type CaseLap = (Vec<[WearAccumulator; 2]>, Option<String>);
+
 /// A closed loop over a mix of cases.
 pub struct MixedRun {
     runs: Vec<WearRun>,
@@ -283,7 +286,7 @@ impl MixedRun {
         let start = Instant::now();
         let n = self.runs.len();
         let done = AtomicUsize::new(0);
-        let laps: Vec<Result<(Vec<[WearAccumulator; 2]>, Option<String>), LongtermError>> = self
+        let laps: Vec<Result<CaseLap, LongtermError>> = self
             .runs
             .par_iter_mut()
             .map(|r| {
@@ -336,9 +339,9 @@ impl MixedRun {
         };
         let m = self.runs[0].apply(&mix, note, start)?.multiplier;
         for (c, (acc, _)) in accs.iter().enumerate() {
-            for (w, pair) in acc.iter().enumerate() {
-                for side in 0..2 {
-                    self.case_mass_mg[c][w][side] += k[c] * pair[side].mass_mg() * m;
+            for (pair, mass) in acc.iter().zip(&mut self.case_mass_mg[c]) {
+                for (a, mass) in pair.iter().zip(mass) {
+                    *mass += k[c] * a.mass_mg() * m;
                 }
             }
         }

@@ -19,6 +19,15 @@ pub enum Style {
     Dashed,
     /// Small filled circles.
     Points,
+    /// Large filled circles (a few points that must stand out).
+    Marks,
+    /// Large hollow circles (e.g. censored values beside [`Style::Marks`]).
+    Rings,
+    /// Thin (1 px), faded polyline: many members behind a summary line.
+    Thin,
+    /// Filled translucent polygons, one per finite run of the points (NaN separates them):
+    /// a band between two curves or bars, see [`Series::band`].
+    Band,
 }
 
 /// One named data series (x, y) in the panel's units.
@@ -50,6 +59,35 @@ impl Series {
             label: label.to_string(),
             points,
             style: Style::Points,
+            color: None,
+        }
+    }
+    /// A band between `lower` and `upper` over x, from rows (x, lower, upper), drawn filled:
+    /// each run of finite rows becomes one polygon (the upper edge left to right, then the
+    /// lower edge back), so a non-finite row ends the band there. A bar is a band of two rows.
+    pub fn band(label: &str, rows: &[(f64, f64, f64)]) -> Self {
+        let mut points = Vec::new();
+        let mut run: Vec<(f64, f64, f64)> = Vec::new();
+        let flush = |run: &mut Vec<(f64, f64, f64)>, points: &mut Vec<(f64, f64)>| {
+            if run.len() >= 2 {
+                points.extend(run.iter().map(|r| (r.0, r.2)));
+                points.extend(run.iter().rev().map(|r| (r.0, r.1)));
+                points.push((f64::NAN, f64::NAN));
+            }
+            run.clear();
+        };
+        for &r in rows {
+            if r.0.is_finite() && r.1.is_finite() && r.2.is_finite() {
+                run.push(r);
+            } else {
+                flush(&mut run, &mut points);
+            }
+        }
+        flush(&mut run, &mut points);
+        Self {
+            label: label.to_string(),
+            points,
+            style: Style::Band,
             color: None,
         }
     }
@@ -397,12 +435,46 @@ fn draw_panel<DB: DrawingBackend>(p: &Panel, area: &DrawingArea<DB, Shift>) -> R
                         .collect::<Vec<_>>()
                 }))
                 .map_err(e)?,
+            Style::Marks => chart
+                .draw_series(pts.iter().map(|&q| Circle::new(q, 5, color.filled())))
+                .map_err(e)?,
+            Style::Rings => chart
+                .draw_series(
+                    pts.iter()
+                        .map(|&q| Circle::new(q, 5, color.stroke_width(2))),
+                )
+                .map_err(e)?,
+            Style::Thin => chart
+                .draw_series(runs.into_iter().map(|r| {
+                    PathElement::new(r, ShapeStyle::from(&color.mix(0.45)).stroke_width(1))
+                }))
+                .map_err(e)?,
+            Style::Band => chart
+                .draw_series(
+                    runs.into_iter()
+                        .filter(|r| r.len() >= 3)
+                        .map(|r| Polygon::new(r, color.mix(0.25).filled())),
+                )
+                .map_err(e)?,
         };
         if !s.label.is_empty() {
             any_label = true;
-            anno.label(s.label.clone()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(3))
-            });
+            let a = anno.label(s.label.clone());
+            match s.style {
+                Style::Band => a.legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 18, y + 6)], color.mix(0.25).filled())
+                }),
+                Style::Marks => a.legend(move |(x, y)| Circle::new((x + 9, y), 5, color.filled())),
+                Style::Rings => {
+                    a.legend(move |(x, y)| Circle::new((x + 9, y), 5, color.stroke_width(2)))
+                }
+                Style::Thin => a.legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], color.mix(0.45).stroke_width(1))
+                }),
+                _ => a.legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(3))
+                }),
+            };
         }
     }
     if any_label {

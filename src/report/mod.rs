@@ -3,6 +3,9 @@
 pub mod case_figures;
 pub mod class_figures;
 pub mod figure;
+pub mod life;
+pub mod life_figures;
+mod life_page;
 pub mod seed;
 pub mod study;
 pub mod study_figures;
