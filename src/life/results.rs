@@ -165,6 +165,37 @@ impl LifeResults {
         Spread::of(&lives)
     }
 
+    /// Per wheel (label), the spread over the members of the worn area (mm²) at `distance_km`,
+    /// each member's evolution interpolated linearly between its updates (members that did not
+    /// reach the distance left out) — to set the spread of the life beside the spread of the
+    /// wear at a short distance.
+    pub fn worn_area_spread_at(&self, distance_km: f64) -> Vec<(String, Option<Spread>)> {
+        let x = distance_km * 1e3;
+        self.wheels
+            .iter()
+            .enumerate()
+            .map(|(i, label)| {
+                let (w, side) = (i / 2, i % 2);
+                let values: Vec<f64> = self
+                    .members
+                    .iter()
+                    .filter_map(|m| {
+                        let rows = &m.evolution;
+                        let k = rows.iter().position(|r| r.distance_m >= x)?;
+                        let area = |r: &EvolutionRow| r.wheels.get(w).map(|p| p[side].worn_area_m2);
+                        if k == 0 {
+                            return area(&rows[0]).map(|a| a * 1e6);
+                        }
+                        let (r0, r1) = (&rows[k - 1], &rows[k]);
+                        let t = (x - r0.distance_m) / (r1.distance_m - r0.distance_m);
+                        Some((area(r0)? + t * (area(r1)? - area(r0)?)) * 1e6)
+                    })
+                    .collect();
+                (label.clone(), Spread::of(&values))
+            })
+            .collect()
+    }
+
     /// Per case, its share of the mass removed from all wheels over all members.
     pub fn case_share_of_wear(&self) -> Vec<f64> {
         let mut per_case = vec![0.0; self.cases.len()];
@@ -197,5 +228,59 @@ mod tests {
         assert!((s.p90 - 9.1).abs() < 1e-12 && s.n == 10);
         assert_eq!(Spread::of(&[f64::NAN]), None);
         assert_eq!(Spread::of(&[3.0]).unwrap().p90, 3.0);
+    }
+
+    fn member(areas_mm2: &[(f64, f64)]) -> MemberResult {
+        use crate::longterm::WheelRow;
+        let row = |(km, a): (f64, f64)| EvolutionRow {
+            iteration: 0,
+            distance_m: km * 1e3,
+            multiplier: 1.0,
+            wheels: vec![
+                [WheelRow {
+                    step_max_depth_m: 0.0,
+                    max_depth_m: 0.0,
+                    worn_area_m2: a * 1e-6,
+                    sh_mm: 28.0,
+                    sd_mm: 32.5,
+                    qr_mm: 10.8,
+                }; 2],
+            ],
+            conicity_3mm: vec![None],
+            dynamics_fallback: None,
+        };
+        MemberResult {
+            draws: MemberDraws::default(),
+            end: MemberEnd::Cap { distance_km: 0.0 },
+            evolution: areas_mm2.iter().copied().map(row).collect(),
+            case_mass_mg: Vec::new(),
+            fallback_updates: 0,
+            wall_s: 0.0,
+        }
+    }
+
+    /// Linear interpolation between the updates bracketing 1500 km: (1000 km, 4 mm²) and
+    /// (2000 km, 8 mm²) give 6 mm²; (0, 0) and (3000 km, 9 mm²) give 4.5 mm²; a member that
+    /// stopped at 1000 km is left out.
+    #[test]
+    fn worn_area_spread_interpolates_between_updates() {
+        let r = LifeResults {
+            name: "t".into(),
+            cases: Vec::new(),
+            wheels: vec!["1L".into(), "1R".into()],
+            members: vec![
+                member(&[(0.0, 0.0), (1000.0, 4.0), (2000.0, 8.0)]),
+                member(&[(0.0, 0.0), (3000.0, 9.0)]),
+                member(&[(0.0, 0.0), (1000.0, 5.0)]),
+            ],
+            max_distance_km: 1e4,
+        };
+        let s = r.worn_area_spread_at(1500.0);
+        let (label, spread) = &s[0];
+        let spread = spread.unwrap();
+        assert_eq!(label, "1L");
+        assert_eq!(spread.n, 2);
+        assert!((spread.median - 5.25).abs() < 1e-12, "{spread:?}");
+        assert!((spread.p10 - 4.65).abs() < 1e-12 && (spread.p90 - 5.85).abs() < 1e-12);
     }
 }

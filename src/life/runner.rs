@@ -20,6 +20,10 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// Distance (km) at which the summary sets the members' spread of worn area beside their
+/// spread of life.
+pub const WEAR_SPREAD_KM: f64 = 1500.0;
+
 /// How to run an ensemble.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LifeControl {
@@ -363,6 +367,22 @@ pub fn read_results(out: &Path, p: &ServiceProfile, n: usize) -> Result<LifeResu
 pub fn write_report(out: &Path, r: &LifeResults) -> Result<serde_json::Value, LifeError> {
     let mut v = crate::report::life::write_life_report(out, r)
         .map_err(|e| LifeError::Report(e.to_string()))?;
+    // The members' spread of life beside their spread of wear at 1500 km (the default study's
+    // distance): (P90 − P10) / median of each.
+    let relative = |s: &super::Spread| (s.p90 - s.p10) / s.median;
+    let areas: serde_json::Map<String, serde_json::Value> = r
+        .worn_area_spread_at(WEAR_SPREAD_KM)
+        .into_iter()
+        .map(|(wheel, s)| {
+            let v = s.map_or(serde_json::Value::Null, |s| {
+                json!({"p10": s.p10, "median": s.median, "p90": s.p90, "n": s.n,
+                       "relative_spread": relative(&s)})
+            });
+            (wheel, v)
+        })
+        .collect();
+    v["worn_area_mm2_at_1500km"] = serde_json::Value::Object(areas);
+    v["life_relative_spread"] = json!(r.life_spread().map(|s| relative(&s)));
     v["name"] = json!(r.name);
     v["members"] = json!(r.members.len());
     Ok(v)

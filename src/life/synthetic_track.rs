@@ -11,8 +11,7 @@
 //! `h_eq = G·V² / (g·R)`; `balanced`: h = min(h_eq, h_max); `deficiency`: h = clamp(h_eq − I,
 //! 0, h_max) for a cant deficiency I; `none`: h = 0. Transitions ramp the cant at 1:400
 //! (0.4 m per mm of cant; an assumed design value of the order of the normal limits for mixed
-//! traffic), at least 20 m,
-//! at most half the curve's equivalent length.
+//! traffic), at least 20 m, at most half the curve's equivalent length.
 
 use super::profile::CurveDistribution;
 use std::fmt::Write;
