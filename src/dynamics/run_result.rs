@@ -19,7 +19,7 @@ pub enum DynamicsError {
     },
     /// A wheelset went beyond the range of the contact geometry.
     #[error(
-        "derailment at t = {t_s:.4} s, s = {s_m:.2} m: wheelset {wheelset} at Y = {y_mm:.2} mm is beyond the flange"
+        "derailment at t = {t_s:.4} s, s = {s_m:.2} m: wheelset {wheelset} at Y = {y_mm:.2} mm is beyond the flange (outside the reach of its contact geometry)"
     )]
     BeyondFlange {
         /// Time (s).

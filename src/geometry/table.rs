@@ -79,7 +79,17 @@ pub struct GeometryTable {
     opts: TableOptions,
     n_half: usize,
     rows: Vec<ContactSolution>,
+    /// How far the solved rows reach on the negative and the positive side (m, magnitudes):
+    /// `y_max_m` unless the search failed beyond [`MIN_REACH_M`] (see [`Self::build`]).
+    reach_m: [f64; 2],
 }
+
+/// Smallest reach a table must have on each side (m): a contact search that fails closer to the
+/// centre than this is an error; beyond it the table ends where the search last succeeded.
+/// Flange contact starts at 6–7 mm on new and worn S1002 / UIC60 pairs, and a wheelset that
+/// gets 2 mm further has climbed its flange; a worn wheel's flange can reach there below the
+/// modelled rail head (the built-in UIC60 ends at its 1:20 flank, 14.26 mm below the top).
+pub const MIN_REACH_M: f64 = 8e-3;
 
 /// `wheel L / wheel R on rail L / rail R`, each pair once when both sides are the same.
 fn profile_names(wheels: &WheelsetProfiles, rails: &RailPair) -> String {
@@ -134,7 +144,8 @@ impl GeometryTable {
         let mut search = Self::search(wheels, rails, &o).map_err(named)?;
         let y_of = |i: usize| (i as f64 - n_half as f64) * o.step_m;
         let mut rows = vec![search.solve(0.0, 0.0, None).map_err(named)?; 2 * n_half + 1];
-        for dir in [1i64, -1] {
+        let mut reach_m = [o.y_max_m; 2];
+        for (side, dir) in [(1usize, 1i64), (0, -1)] {
             for k in 1..=n_half {
                 let i = (n_half as i64 + dir * k as i64) as usize;
                 let prev = |j: usize| rows[(n_half as i64 + dir * (k - j) as i64) as usize];
@@ -144,7 +155,21 @@ impl GeometryTable {
                 } else {
                     (prev(1).z_m, prev(1).roll_rad)
                 };
-                rows[i] = search.solve(y_of(i), 0.0, Some(warm)).map_err(named)?;
+                match search.solve(y_of(i), 0.0, Some(warm)) {
+                    Ok(sol) => rows[i] = sol,
+                    // Beyond the smallest reach the table ends here: the rows further out repeat
+                    // the last solved one (as a lookup beyond the table's end does), and the
+                    // dynamics treat a wheelset beyond the reach as beyond its flange.
+                    Err(_) if (k - 1) as f64 * o.step_m >= MIN_REACH_M => {
+                        reach_m[side] = (k - 1) as f64 * o.step_m;
+                        let last = prev(1);
+                        for k2 in k..=n_half {
+                            rows[(n_half as i64 + dir * k2 as i64) as usize] = last;
+                        }
+                        break;
+                    }
+                    Err(e) => return Err(named(e)),
+                }
             }
         }
         Ok(Self {
@@ -153,6 +178,7 @@ impl GeometryTable {
             opts: o,
             n_half,
             rows,
+            reach_m,
         })
     }
 
@@ -167,7 +193,8 @@ impl GeometryTable {
     }
 
     /// Rebuilds for new wheel profiles (after wear), each row warm-started from the previous
-    /// solution at the same Y. On error the table is left unchanged.
+    /// solution at the same Y (rows beyond a shortened reach stay copies of its last row, so the
+    /// reach stays). On error the table is left unchanged.
     pub fn rebuild(&mut self, wheels: &WheelsetProfiles) -> Result<(), GeometryError> {
         let mut search = Self::search(wheels, &self.rails, &self.opts)?;
         let rows = self
@@ -201,6 +228,12 @@ impl GeometryTable {
             right: lerp_wheel(&a.right, &b.right, w),
             iterations: if w < 0.5 { a.iterations } else { b.iterations },
         }
+    }
+
+    /// How far the solved rows reach, negative and positive side (m, magnitudes): the half-range
+    /// unless the contact search failed beyond [`MIN_REACH_M`] on that side.
+    pub fn reach_m(&self) -> [f64; 2] {
+        self.reach_m
     }
 
     /// The rows, sorted by Y.
@@ -261,7 +294,7 @@ impl GeometryTable {
         method: ConicityMethod,
     ) -> Result<Vec<f64>, GeometryError> {
         let (y, dr) = self.dr_series();
-        let reach = self.opts.y_max_m;
+        let reach = self.reach_m[0].min(self.reach_m[1]);
         amplitudes_m
             .iter()
             .map(|&a| {

@@ -382,6 +382,28 @@ pub fn write_report(out: &Path, r: &LifeResults) -> Result<serde_json::Value, Li
         })
         .collect();
     v["worn_area_mm2_at_1500km"] = serde_json::Value::Object(areas);
+    // Per wheel, the lives it ended (a member stops at its first limit, so the other wheels'
+    // lives are only known to be longer).
+    let by_wheel: serde_json::Map<String, serde_json::Value> = r
+        .wheels
+        .iter()
+        .map(|label| {
+            let lives: Vec<f64> = r
+                .members
+                .iter()
+                .filter_map(|m| match &m.end {
+                    MemberEnd::Limit { life_km, wheel, .. } if wheel == label => Some(*life_km),
+                    _ => None,
+                })
+                .collect();
+            let v = super::Spread::of(&lives).map_or(
+                serde_json::Value::Null,
+                |s| json!({"p10": s.p10, "median": s.median, "p90": s.p90, "n": s.n}),
+            );
+            (label.clone(), v)
+        })
+        .collect();
+    v["life_km_by_wheel"] = serde_json::Value::Object(by_wheel);
     v["life_relative_spread"] = json!(r.life_spread().map(|s| relative(&s)));
     v["name"] = json!(r.name);
     v["members"] = json!(r.members.len());

@@ -334,9 +334,10 @@ impl ElasticTable {
                             };
                             out.push(row_of(&m, side.sign(), mat, (wheel, rail), &mut reg)?)
                         }
-                        // Beyond the rigid table's range the wheel may leave its rail: the
-                        // table ends there.
-                        Err(_) if k as f64 * step > opts.y_max_m => break,
+                        // Beyond the smallest reach of a contact table the wheel may leave
+                        // its rail — or a worn flange reach below the modelled rail head: the
+                        // table ends there, as the rigid table does (`MIN_REACH_M`).
+                        Err(_) if k as f64 * step > crate::geometry::table::MIN_REACH_M => break,
                         Err(e) => return Err(e.into()),
                     }
                 }

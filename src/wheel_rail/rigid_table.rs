@@ -225,6 +225,7 @@ fn set_slopes(rows: &mut [Row], step_m: f64) {
 pub struct ContactTable {
     rows: Vec<Row>,
     y_max_m: f64,
+    reach_m: [f64; 2],
     step_m: f64,
     tol_m: f64,
     /// Fallback counts.
@@ -297,6 +298,7 @@ impl ContactTable {
         Ok(Self {
             rows,
             y_max_m: o.y_max_m,
+            reach_m: table.reach_m(),
             step_m: o.step_m,
             tol_m: o.second_point_tol_m,
             stats,
@@ -320,6 +322,17 @@ impl ContactTable {
     /// Half-range of the table (m).
     pub fn y_max_m(&self) -> f64 {
         self.y_max_m
+    }
+
+    /// Whether the geometry reaches `y_m`: within the half-range, and within the solved rows
+    /// where the geometry table's search ended short of it (`GeometryTable::reach_m`).
+    pub fn reaches(&self, y_m: f64) -> bool {
+        y_m >= -self.reach_m[0] && y_m <= self.reach_m[1]
+    }
+
+    /// `y_m` clamped into the reach.
+    pub fn clamp_to_reach(&self, y_m: f64) -> f64 {
+        y_m.clamp(-self.reach_m[0], self.reach_m[1])
     }
 
     /// [`Self::lookup`] for a Y that may be NaN: a NaN Y is an error (the lookup alone would

@@ -73,7 +73,7 @@ impl System<'_> {
             // its first row, the −15 mm flange): one compare on the hot path.
             if y_rel.is_nan() {
                 self.fail(RhsFailure::NonFinite);
-            } else if y_rel.abs() > table.y_max_m() {
+            } else if !table.reaches(y_rel) {
                 self.fail(RhsFailure::BeyondFlange {
                     wheelset: w,
                     y_m: y_rel,

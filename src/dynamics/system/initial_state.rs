@@ -58,8 +58,7 @@ impl System<'_> {
             let load_n = loads_n[w];
             let (z, roll) = static_pose(&self.elastic_tables[w], y_rel, load_n, None)
                 .unwrap_or_else(|| {
-                    let sol = self.tables[w]
-                        .lookup(y_rel.clamp(-self.tables[w].y_max_m(), self.tables[w].y_max_m()));
+                    let sol = self.tables[w].lookup(self.tables[w].clamp_to_reach(y_rel));
                     (sol.z_m, sol.roll_rad)
                 });
             let rates = [
