@@ -11,6 +11,7 @@ mod number;
 mod profile;
 mod scenario_args;
 mod simulate;
+mod simulate_curving;
 mod stability;
 mod stability_bifurcation;
 mod study;

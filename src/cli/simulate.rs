@@ -34,6 +34,11 @@ pub struct SimulateArgs {
     /// Relative tolerance of the integrator.
     #[arg(long, default_value_t = 1e-4, value_parser = super::number::finite)]
     pub rtol: f64,
+    /// Per-curve summary: over each curve body after its first 20 %, the angle of attack and
+    /// lateral position of every wheelset and Y/Q, Q and Tγ of every wheel (curving.csv, the
+    /// summary's `curving`, curving.png).
+    #[arg(long)]
+    pub curving: bool,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -116,6 +121,19 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
             "cache_dir": wheelwear::wheel_rail::creep_table_cache::cache_dir(),
         })
     });
+    use super::simulate_curving as curving;
+    let curves = a
+        .curving
+        .then(|| curving::summarise(&sc, &result.history, a.speed_mps, a.sample_ms * 1e-3));
+    let mut extra = serde_json::Map::new();
+    // FASTSIM's normalised creep table: nodes computed in this run (≈ 2 µs each; their time
+    // `fill_s` is inside the integrator's and the right-hand sides') and read from the cache of
+    // earlier runs.
+    extra.insert("creep_table".into(), json!(creep_table));
+    if let Some(Ok(c)) = &curves {
+        extra.insert("curving".into(), curving::json(c));
+        extra.insert("curving_conventions".into(), json!(curving::CONVENTIONS));
+    }
     write_outputs(
         &a.out,
         &result,
@@ -123,8 +141,11 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         start.elapsed().as_secs_f64(),
         &sc.model.name,
         error.as_ref().map(|e| e.to_string()),
-        creep_table,
+        extra,
     )?;
+    if let Some(c) = curves {
+        curving::write(&a.out, &c?, curving::half_wheelbase_m(&sc))?;
+    }
     if let Some(e) = error {
         // The inputs are named: a failure at t = 0 is usually a vehicle or track value the
         // files accept but the equations cannot use (a 1e-300 kg mass).
@@ -163,7 +184,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Writes history.csv, summary.json and the figures of a run.
+/// Writes history.csv, summary.json (with the further keys `extra`: `creep_table`, `curving`)
+/// and the figures of a run.
 pub fn write_outputs(
     out: &Path,
     r: &RunResult,
@@ -171,11 +193,11 @@ pub fn write_outputs(
     wall_s: f64,
     vehicle: &str,
     error: Option<String>,
-    creep_table: Option<serde_json::Value>,
+    extra: serde_json::Map<String, serde_json::Value>,
 ) -> anyhow::Result<()> {
     r.history.write_csv(&out.join("history.csv"))?;
     let sim_wall = r.timing.total_s.max(1e-9);
-    let summary = json!({
+    let mut summary = json!({
         "vehicle": vehicle,
         "speed_mps": speed,
         "simulated_s": r.simulated_s,
@@ -193,12 +215,11 @@ pub fn write_outputs(
         "timing_s": r.timing,
         "solver": r.solver,
         "jacobian_evaluations": r.jacobian_evaluations,
-        // FASTSIM's normalised creep table: nodes computed in this run (≈ 2 µs each; their
-        // time `fill_s` is inside the integrator's and the right-hand sides') and read from
-        // the cache of earlier runs.
-        "creep_table": creep_table,
         "error": error,
     });
+    if let Some(m) = summary.as_object_mut() {
+        m.extend(extra);
+    }
     write_json(&out.join("summary.json"), &summary)?;
     figures(out, &r.history)?;
     solver_effort(out, r, speed)?;

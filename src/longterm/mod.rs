@@ -12,6 +12,7 @@
 
 pub mod case_scenario;
 pub mod classes;
+pub mod curving;
 pub mod depth;
 pub mod error;
 pub mod limits;

@@ -35,8 +35,8 @@
 //! deficiency `e V²/(g |R|) − cant` (mm, + above the balanced speed; the track's
 //! [`Track::cant_deficiency_m`] times sgn κ).
 
-use super::history::{PointSample, TimeHistory};
-use crate::longterm::{LoadedPoint, LongtermOptions, PointWear, wheel_label};
+use super::{LoadedPoint, LongtermOptions, PointWear, wheel_label};
+use crate::dynamics::history::{PointSample, TimeHistory};
 use crate::profile::Profile;
 use crate::track::{SegmentKind, Track};
 use crate::wear::WearAccumulator;
@@ -270,7 +270,7 @@ impl WearTGamma {
     /// The evaluator for the scenario's wheels at `speed_mps`, each sample standing for
     /// `distance_m` rolled (only the discarded mass depends on it).
     pub fn new(
-        sc: &super::scenario::Scenario,
+        sc: &crate::dynamics::scenario::Scenario,
         speed_mps: f64,
         distance_m: f64,
     ) -> Result<Self, CurvingError> {
@@ -359,15 +359,16 @@ mod tests {
                 curvature_1_per_m: 0.0,
                 wheelsets: vec![
                     wheelset(2e-3, 4e-3, [20e3, -5e3], [100e3, 80e3]),
-                    wheelset(-1e-3, 1e-3, [10e3, 0.0], [90e3, if k == 40 { 0.0 } else { 90e3 }]),
+                    wheelset(-1e-3, 1e-3, [1e4, 0.0], [9e4, 9e4 * f64::from(k != 40)]),
                 ],
             })
             .collect();
         let h = TimeHistory { samples };
+        let (track, wheelset_x_m, speed_mps) = (&track, &x[..], 20.0);
         let setup = CurvingSetup {
-            track: &track,
-            wheelset_x_m: &x,
-            speed_mps: 20.0,
+            track,
+            wheelset_x_m,
+            speed_mps,
         };
         let c = curving(&h, &setup, |_, _, _| Ok(1.0)).unwrap();
         assert_eq!(c.len(), 1);
@@ -385,10 +386,9 @@ mod tests {
         let r2 = &c.wheelsets[1].wheels[1];
         assert_eq!(r2.lifted_samples, 1);
         assert!((r2.q_mean_kn - 90.0 * 39.0 / 40.0).abs() < 1e-9);
-        // No point was loaded: the evaluator was never called and Tγ is 0.
-        assert_eq!(l.t_gamma_mean_n, 0.0);
+        assert_eq!(l.t_gamma_mean_n, 0.0, "no point was loaded: Tγ is 0");
         // e V²/(g R) − cant.
         let d = 1.5 * 400.0 / (crate::track::GRAVITY_MPS2 * 500.0) * 1e3 - 100.0;
-        assert!((c.cant_deficiency_mm - d).abs() < 1e-9, "{}", c.cant_deficiency_mm);
+        assert!((c.cant_deficiency_mm - d).abs() < 1e-9, "{c:?}");
     }
 }
