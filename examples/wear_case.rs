@@ -47,7 +47,8 @@ fn main() -> anyhow::Result<()> {
     );
     // Where the leading wheels' wear came from on the last lap.
     if let Some(trace) = run.lap_trace() {
-        for row in sections(trace, &run.scenario().track) {
+        // The suspended wheelset sits at the vehicle reference (x = 0).
+        for row in sections(trace, &run.scenario().track, &[0.0]) {
             if row.wheel.starts_with('1') && row.share_of_wear > 0.1 {
                 println!(
                     "{}: segment {} ({}{}) carries {:.0} % of the wear, mean Tγ {:.1} N",

@@ -225,7 +225,10 @@ pub fn write_results_as(
         .map_err(io)?;
     }
     if let Some(t) = run.lap_trace() {
-        let rows = super::sections::sections(t, &sc.track);
+        let x: Vec<f64> = (sc.model.wheelsets.iter())
+            .map(|w| sc.model.bodies[w.body].x_m)
+            .collect();
+        let rows = super::sections::sections(t, &sc.track, &x);
         crate::output::write_csv_text(
             &dir.join("sections.csv"),
             &super::sections::SECTIONS_HEADER,

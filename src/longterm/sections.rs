@@ -169,14 +169,24 @@ fn kind_name(k: SegmentKind) -> &'static str {
 }
 
 /// The trace aggregated per segment of `track` and wheel: segment-major, wheels in trace order.
-pub fn sections(trace: &LapTrace, track: &Track) -> Vec<SectionRow> {
+/// A wheel's sample counts in the segment under its own wheelset: at `s + x_w`, s the sample's
+/// vehicle reference position and `wheelset_x_m[w]` the wheelset's longitudinal position
+/// relative to it (+ forward; 0 for a wheelset missing from the slice). The Y25's wheelsets are
+/// 6.2 and 8.0 m from the wagon's centre, longer than a short transition.
+pub fn sections(trace: &LapTrace, track: &Track, wheelset_x_m: &[f64]) -> Vec<SectionRow> {
     let segs = track.segments();
-    let seg_of: Vec<usize> = trace.s_m.iter().map(|&s| track.at(s).segment).collect();
+    let n_ws = trace.wheels.len().div_ceil(2);
+    let seg_of: Vec<Vec<usize>> = (0..n_ws)
+        .map(|w| {
+            let x = wheelset_x_m.get(w).copied().unwrap_or(0.0);
+            trace.s_m.iter().map(|&s| track.at(s + x).segment).collect()
+        })
+        .collect();
     let mut rows = Vec::with_capacity(segs.len() * trace.wheels.len());
     for (j, g) in segs.iter().enumerate() {
         for (k, w) in trace.wheels.iter().enumerate() {
             let (mut n, mut sum, mut max, mut mass) = (0usize, 0.0, f64::NAN, 0.0);
-            for (s, _) in w.iter().zip(&seg_of).filter(|(_, seg)| **seg == j) {
+            for (s, _) in w.iter().zip(&seg_of[k / 2]).filter(|(_, seg)| **seg == j) {
                 n += 1;
                 sum += s.t_gamma_n;
                 max = if n == 1 {
@@ -280,13 +290,41 @@ mod tests {
         t
     }
 
+    /// A wheel's sample counts where its wheelset is: wheel 0 of wheelset 1 wears only while the
+    /// vehicle reference is on the curve (s in [150, 350) m); with the wheelset 50 m ahead, 150 of
+    /// those 200 samples are on the curve and 50 on the clothoid after it (shares 0.75 / 0.25),
+    /// where at x = 0 the curve holds all of it.
+    #[test]
+    fn a_wheel_wears_the_segment_under_its_own_wheelset() {
+        let track = Track::from_toml_str(LINE, Path::new("")).unwrap();
+        let mut t = trace(&track);
+        for (k, w) in t.wheels[0].iter_mut().enumerate() {
+            let s = t.s_m[k];
+            *w = SampleWear::default();
+            if (150.0..350.0).contains(&s) {
+                w.add(1.0, 1.0);
+            }
+        }
+        let share = |rows: &[SectionRow], seg: usize| {
+            rows.iter()
+                .find(|r| r.segment == seg && r.wheel == "1L")
+                .map(|r| r.share_of_wear)
+                .unwrap()
+        };
+        let at_ref = sections(&t, &track, &[0.0]);
+        assert_eq!(share(&at_ref, 3), 1.0);
+        let ahead = sections(&t, &track, &[50.0]);
+        assert_eq!(share(&ahead, 3), 0.75);
+        assert_eq!(share(&ahead, 4), 0.25);
+    }
+
     /// Sections partition the samples: per wheel the masses sum to the lap total (exactly: the
     /// sums are of small integers), the shares to 1, each segment holds its length in samples,
     /// and the mean and max of Tγ = s are the segment's mid and last sample.
     #[test]
     fn sections_partition_the_lap() {
         let track = Track::from_toml_str(LINE, Path::new("")).unwrap();
-        let rows = sections(&trace(&track), &track);
+        let rows = sections(&trace(&track), &track, &[]);
         assert_eq!(rows.len(), 5 * 2);
         for k in 0..2 {
             let w: Vec<&SectionRow> = rows
@@ -324,7 +362,7 @@ mod tests {
             t.wheels[0][k].add(3.0, 0.25);
             t.wheels[1][k].add(0.0, 0.0);
         }
-        let rows = sections(&t, &track);
+        let rows = sections(&t, &track, &[]);
         assert_eq!(rows.len(), 2);
         assert_eq!(rows[0].mass_mg_per_lap, 10.0);
         assert_eq!(rows[0].share_of_wear, 1.0);
