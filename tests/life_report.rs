@@ -6,9 +6,10 @@
 //! the members present, an empty ensemble still writes a report that says so, and the page
 //! renders in headless Chromium with no missing image (skipped, saying so, without Chromium).
 
+mod cli_common;
+
 use serde_json::json;
 use std::path::Path;
-use std::process::Command;
 use wheelwear::life::results::{
     CaseInfo, LifeResults, MemberDraws, MemberEnd, MemberResult, quantile,
 };
@@ -351,49 +352,15 @@ fn an_empty_ensemble_still_writes_a_report_saying_so() {
 /// counts images whose natural width is 0 into `data-broken-images`).
 #[test]
 fn html_report_renders_in_headless_chromium_without_missing_images() {
-    let runs = |c: &&str| Command::new(c).arg("--version").output();
-    let found = |c: &&str| runs(c).is_ok_and(|o| o.status.success());
-    let Some(chromium) = ["chromium", "chromium-browser", "google-chrome"]
-        .into_iter()
-        .find(found)
-    else {
+    let Some(chromium) = cli_common::chromium() else {
         eprintln!("SKIPPED: no Chromium on this machine (.ci/run installs Debian's chromium)");
         return;
     };
     let dir = tempfile::tempdir().unwrap();
     write_life_report(dir.path(), &ensemble()).unwrap();
-    let page = format!(
-        "file://{}",
-        dir.path()
-            .join("index.html")
-            .canonicalize()
-            .unwrap()
-            .display()
-    );
     let profile = tempfile::tempdir().unwrap();
-    let o = Command::new(chromium)
-        .args(
-            "--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking --disable-component-update --disable-sync --allow-file-access-from-files --virtual-time-budget=10000"
-                .split(' '),
-        )
-        .args([
-            &format!("--user-data-dir={}", profile.path().display()),
-            "--dump-dom",
-            &page,
-        ])
-        .output()
-        .unwrap();
-    let dom = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        dom.contains("data-broken-images=\"0\""),
-        "rendered DOM: {}",
-        &dom[..dom.len().min(600)]
-    );
-    let n: usize = dom
-        .split("data-images=\"")
-        .nth(1)
-        .and_then(|s| s.split('"').next())
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0);
+    let (n, broken, dom) =
+        cli_common::render_images(chromium, &dir.path().join("index.html"), profile.path());
+    assert_eq!(broken, 0, "rendered DOM: {dom}");
     assert_eq!(n, 7, "images rendered");
 }

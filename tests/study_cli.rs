@@ -9,7 +9,7 @@
 mod cli_common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use std::sync::OnceLock;
 
 const STUDY: &str = r#"
@@ -398,55 +398,15 @@ fn bad_study_files_are_refused_with_the_key_named() {
 /// counts images whose natural width is 0 into `data-broken-images`).
 #[test]
 fn html_report_renders_in_headless_chromium_without_missing_images() {
-    let Some(chromium) = ["chromium", "chromium-browser", "google-chrome"]
-        .iter()
-        .find(|c| {
-            Command::new(c)
-                .arg("--version")
-                .output()
-                .is_ok_and(|o| o.status.success())
-        })
-    else {
+    let Some(chromium) = cli_common::chromium() else {
         eprintln!("SKIPPED: no Chromium on this machine (.ci/run installs Debian's chromium)");
         return;
     };
     let out = full_run();
-    let page = format!(
-        "file://{}",
-        out.join("index.html").canonicalize().unwrap().display()
-    );
     let profile = scratch("chromium-profile");
-    let o = Command::new(chromium)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--allow-file-access-from-files",
-            "--virtual-time-budget=10000",
-            &format!("--user-data-dir={}", profile.display()),
-            "--dump-dom",
-            &page,
-        ])
-        .output()
-        .unwrap();
-    let dom = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        dom.contains("data-broken-images=\"0\""),
-        "rendered DOM: {}",
-        &dom[..dom.len().min(600)]
-    );
-    let n: usize = dom
-        .split("data-images=\"")
-        .nth(1)
-        .and_then(|s| s.split('"').next())
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0);
-    assert!(n >= 15, "only {n} images rendered");
+    let (n, broken, dom) = cli_common::render_images(chromium, &out.join("index.html"), &profile);
+    assert_eq!(broken, 0, "rendered DOM: {dom}");
+    assert!(n >= 15 && n != usize::MAX, "only {n} images rendered");
 }
 
 /// Issue 19: a study's `integrator` and `rtol` (in `[base]` or per run) reach each run and its

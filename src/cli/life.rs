@@ -3,6 +3,7 @@
 //! members in parallel with a progress line each, then `life.csv`, the report and
 //! `summary.json`; `merge` joins the member folders of shards (same profile) into one report.
 
+use super::study::copy_dir;
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use std::io::IsTerminal;
@@ -242,20 +243,6 @@ pub fn run(a: LifeArgs) -> anyhow::Result<()> {
         failed.len(),
         failed.join("\n")
     );
-    Ok(())
-}
-
-fn copy_dir(from: &Path, to: &Path) -> anyhow::Result<()> {
-    std::fs::create_dir_all(to)?;
-    for e in std::fs::read_dir(from)? {
-        let e = e?;
-        let target = to.join(e.file_name());
-        if e.file_type()?.is_dir() {
-            copy_dir(&e.path(), &target)?;
-        } else {
-            std::fs::copy(e.path(), &target)?;
-        }
-    }
     Ok(())
 }
 

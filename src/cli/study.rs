@@ -320,7 +320,8 @@ fn old_meta(dir: &Path) -> serde_json::Value {
         .unwrap_or_else(|| json!({}))
 }
 
-fn copy_dir(from: &Path, to: &Path) -> anyhow::Result<()> {
+/// Copies the folder `from` into `to`, recursively (shards merged into one folder).
+pub(super) fn copy_dir(from: &Path, to: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(to)?;
     for e in std::fs::read_dir(from)? {
         let e = e?;
