@@ -293,10 +293,7 @@ fn merge(dirs: &[PathBuf], out: Option<PathBuf>, members: Option<usize>) -> anyh
     anyhow::ensure!(n >= 1, "the folders hold no member");
     let results = read_results(&out, &profile, n)?;
     let summary = write_report(&out, &results)?;
-    write_atomic(
-        &out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
-    )?;
+    wheelwear::output::write_json(&out.join("summary.json"), &summary)?;
     println!(
         "merged {n} members from {} folders -> {}",
         dirs.len(),

@@ -13,6 +13,7 @@ use super::profile::{CaseSpec, ServiceProfile};
 use super::results::{CaseInfo, MemberDraws};
 use crate::builtin::{Kind, resolve};
 use crate::longterm::{MixCase, Settings};
+use crate::study::plan::slug;
 use crate::track::{Psd, synthesize};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -86,9 +87,9 @@ fn resolved(kind: Kind, spec: &str, base: &Path) -> Result<PathBuf, LifeError> {
     Ok(resolve(kind, spec, base).map_err(crate::longterm::SettingsError::from)?)
 }
 
-/// File-system-safe name of a case.
-pub fn slug(name: &str) -> String {
-    crate::study::plan::slug(name)
+/// Where the synthetic line of case `name` is written.
+fn synthetic_path(tracks_dir: &Path, name: &str) -> PathBuf {
+    tracks_dir.join(format!("{}.toml", slug(name)))
 }
 
 /// The settings of case `c` for a member with `draws` (the synthetic track, if any, is written
@@ -105,7 +106,7 @@ fn case_settings(
         (None, Some(d)) => {
             // Written once (by the first member built; the members running in parallel find it
             // there with the same text).
-            let path = tracks_dir.join(format!("{}.toml", slug(&c.name)));
+            let path = synthetic_path(tracks_dir, &c.name);
             let text = d.track_toml(&c.name, c.speed_mps);
             if std::fs::read_to_string(&path).ok().as_deref() != Some(text.as_str()) {
                 crate::output::write_atomic(&path, text.as_bytes())?;
@@ -198,7 +199,7 @@ pub fn member_cases(
                 (Some(t), _) => t.clone(),
                 _ => format!(
                     "synthetic: {}",
-                    tracks_dir.join(format!("{}.toml", slug(&c.name))).display()
+                    synthetic_path(tracks_dir, &c.name).display()
                 ),
             },
             track_length_m: sc.track.length_m(),

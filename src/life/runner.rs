@@ -15,7 +15,8 @@ use super::members::{draws, member_cases};
 use super::results::{CaseInfo, LifeResults, MemberDraws, MemberEnd, MemberResult};
 use super::{LifeError, ServiceProfile};
 use crate::longterm::{MixedRun, wheel_label, write_results};
-use crate::output::write_atomic;
+use crate::output::{write_atomic, write_json};
+use crate::study::in_shard;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -137,14 +138,9 @@ pub fn run_life(
     let (cases, infos) = member_cases(p, &draws(p, 0, 0), base, &tracks, &mut warn)?;
     let wheelsets = cases[0].scenario.wheels.len();
     drop(cases);
-    write_atomic(
-        &out.join("cases.json"),
-        serde_json::to_string_pretty(&infos)
-            .unwrap_or_default()
-            .as_bytes(),
-    )?;
+    write_json(&out.join("cases.json"), &infos)?;
     let mine: Vec<usize> = (0..n)
-        .filter(|k| control.shard.is_none_or(|(s, of)| k % of == s - 1))
+        .filter(|&k| control.shard.is_none_or(|shard| in_shard(k, shard)))
         .collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(control.jobs.max(1))
@@ -169,12 +165,7 @@ pub fn run_life(
     summary["wall_s"] = json!(start.elapsed().as_secs_f64());
     summary["members_run"] = json!(count);
     summary["members_kept"] = json!(kept);
-    write_atomic(
-        &out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)
-            .unwrap_or_default()
-            .as_bytes(),
-    )?;
+    write_json(&out.join("summary.json"), &summary)?;
     Ok(LifeOutcome {
         results,
         ran: count,
@@ -198,12 +189,7 @@ fn run_member(
         return Ok(false);
     }
     let d = draws(p, k, wheelsets);
-    write_atomic(
-        &dir.join("member.json"),
-        serde_json::to_string_pretty(&d)
-            .unwrap_or_default()
-            .as_bytes(),
-    )?;
+    write_json(&dir.join("member.json"), &d)?;
     let start = Instant::now();
     let mut warn = |m: &str| progress.warning(&format!("member {k}: {m}"));
     let (cases, _) = member_cases(p, &d, base, &out.join("tracks"), &mut warn)?;
@@ -267,10 +253,9 @@ fn run_member(
             .count(),
         wall_s: st.wall_s.max(start.elapsed().as_secs_f64()),
     };
-    write_atomic(
-        &dir.join("result.json"),
-        serde_json::to_vec(&result).unwrap_or_default().as_slice(),
-    )?;
+    // Compact: it holds every evolution row.
+    let bytes = serde_json::to_vec(&result).map_err(|e| LifeError::Invalid(e.to_string()))?;
+    write_atomic(&dir.join("result.json"), &bytes)?;
     progress.done(k, &end);
     Ok(true)
 }

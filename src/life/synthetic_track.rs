@@ -136,6 +136,8 @@ mod tests {
         );
         // Σ |κ| ds over the line = Σ_i s_i L / R_i (each radius's equivalent length over R).
         let (mut integral, mut signed) = (0.0, 0.0);
+        // Midpoint sums at 1 cm: exact on the constant-curvature parts and on the linear
+        // clothoids; 1e-3 leaves room only for the segment joins falling inside a step.
         let ds = 0.01;
         let n = (track.length_m() / ds) as usize;
         for k in 0..n {
