@@ -1,4 +1,5 @@
-//! Wear hot paths: one solved 20×20 patch → wheel profile accumulation (target < 10 µs) and one
+//! Wear hot paths: one solved 20×20 patch → wheel profile accumulation (target < 10 µs), one
+//! sample's point as the closed loop wears it (a new patch: grid, FASTSIM, wear), and one
 //! profile update with the default Gaussian smoothing and re-grid (target < 1 ms).
 //! `cargo bench --bench wear`.
 
@@ -41,6 +42,19 @@ fn benches(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    // The wear stage as the closed loop runs it: every sample brings a new patch (its grid is
+    // rebuilt), FASTSIM solves it and its wear is deposited. Two patches alternate.
+    let other = hertz_patch(7e4, &curv, &mat).unwrap();
+    let mut flip = false;
+    g.bench_function("sample_point_fastsim_and_wear_20x20", |b| {
+        b.iter(|| {
+            flip = !flip;
+            let p = if flip { &patch } else { &other };
+            fastsim(black_box(p), black_box(&creep), 0.36, &mat, &mut ws).unwrap();
+            acc.add_patch(&ws, p, black_box(&place), &law, 1.0).unwrap()
+        })
+    });
+    fastsim(&patch, &creep, 0.36, &mat, &mut ws).unwrap();
     acc.clear();
     acc.add_patch(&ws, &patch, &place, &law, 1e6).unwrap();
     let opts = UpdateOptions::default();

@@ -85,6 +85,17 @@ pub struct FastsimWorkspace {
     slip_x: Vec<f64>,
     slip_y: Vec<f64>,
     sliding: Vec<bool>,
+    /// Per strip: the first element that dissipates (its first sliding cell, or the trailing
+    /// cell when only the edge release dissipates; the row's end when none does).
+    first_dissipating: Vec<usize>,
+    /// The grid on the unit circle (a = b = 1), computed once: cell centres x̂ per element,
+    /// strip centres ŷ and cell lengths dx̂ per strip, and the pressure p̂ per element
+    /// normalised so that Σ p̂·dx̂·dŷ = 1. A patch's grid is this one scaled: x = a·x̂,
+    /// y = b·ŷ, dx = a·dx̂, p = N/(a·b)·p̂ (the ellipse is the unit circle stretched).
+    unit_x: Vec<f64>,
+    unit_y: Vec<f64>,
+    unit_dx: Vec<f64>,
+    unit_p: Vec<f64>,
     a_m: f64,
     b_m: f64,
     /// Bit patterns of (a, b, p0, N) of the patch whose grid and normalised pressure the
@@ -104,9 +115,15 @@ impl FastsimWorkspace {
             });
         }
         let n = nx * ny;
+        let (unit_x, unit_y, unit_dx, unit_p) = unit_grid(nx, ny);
         Ok(Self {
             nx,
             ny,
+            first_dissipating: vec![0; ny],
+            unit_x,
+            unit_y,
+            unit_dx,
+            unit_p,
             x_m: vec![0.0; n],
             y_m: vec![0.0; n],
             dx_m: vec![0.0; ny],
@@ -196,6 +213,12 @@ impl FastsimWorkspace {
     pub fn dissipates(&self, e: usize) -> bool {
         self.slip_x[e] != 0.0 || self.slip_y[e] != 0.0
     }
+    /// The elements of strip j from its first dissipating one to its trailing cell: every
+    /// element of the strip outside this range is in adhesion (zero slip), so a sum over the
+    /// dissipating elements may skip it.
+    pub fn dissipating_cells(&self, j: usize) -> Range<usize> {
+        self.first_dissipating[j]..(j + 1) * self.nx
+    }
     /// Magnitude of the local slip of element e (dimensionless).
     pub fn slip(&self, e: usize) -> f64 {
         self.slip_x[e].hypot(self.slip_y[e])
@@ -240,6 +263,9 @@ impl FastsimWorkspace {
         }
         self.dx_m.fill(0.0);
         self.sliding.fill(false);
+        for (j, f) in self.first_dissipating.iter_mut().enumerate() {
+            *f = (j + 1) * self.nx;
+        }
         self.a_m = 0.0;
         self.patch_key = None;
         self.b_m = 0.0;
@@ -326,15 +352,28 @@ pub fn fastsim(
         let mut x_prev = aj;
         let (mut sx, mut sy, mut sm) = (0.0, 0.0, 0.0);
         // `shape` = Σ −t·s of the sliding cells as FASTSIM's step gives them (per unit area,
-        // summed over the strip's cells); `first` the first sliding cell.
+        // summed over the strip's cells); `first` the first sliding cell (within the row).
         let mut shape = 0.0;
-        let mut first = row.end;
+        let mut first = nx;
         // L_w/h: the first cell's step from the leading edge is half a cell.
         let k_cell = lw / dx;
         let mut k_slip = 2.0 * k_cell;
-        for e in row.clone() {
-            let pn = ws.pressure_pa[e];
-            let x = ws.x_m[e];
+        // The row's slices, zipped: no bounds check in the element loop (the hot path).
+        let cells = ws.pressure_pa[row.clone()]
+            .iter()
+            .zip(&ws.x_m[row.clone()])
+            .zip(
+                ws.tx_pa[row.clone()]
+                    .iter_mut()
+                    .zip(&mut ws.ty_pa[row.clone()]),
+            )
+            .zip(
+                ws.slip_x[row.clone()]
+                    .iter_mut()
+                    .zip(&mut ws.slip_y[row.clone()]),
+            )
+            .zip(&mut ws.sliding[row.clone()]);
+        for (i, ((((&pn, &x), (t_x, t_y)), (s_x, s_y)), slides)) in cells.enumerate() {
             let h = x_prev - x;
             let tx = px - h * wx;
             let ty = py - h * wy - phi * (x_prev * x_prev - x * x) * half_inv_l3;
@@ -344,21 +383,21 @@ pub fn fastsim(
                 let f_scale = bound / mag2.sqrt();
                 px = tx * f_scale;
                 py = ty * f_scale;
-                ws.sliding[e] = true;
+                *slides = true;
                 let (slx, sly) = (k_slip * (px - tx), k_slip * (py - ty));
-                ws.slip_x[e] = slx;
-                ws.slip_y[e] = sly;
+                *s_x = slx;
+                *s_y = sly;
                 shape -= px * slx + py * sly;
-                first = first.min(e);
+                first = first.min(i);
             } else {
                 px = tx;
                 py = ty;
-                ws.sliding[e] = false;
-                ws.slip_x[e] = 0.0;
-                ws.slip_y[e] = 0.0;
+                *slides = false;
+                *s_x = 0.0;
+                *s_y = 0.0;
             }
-            ws.tx_pa[e] = px;
-            ws.ty_pa[e] = py;
+            *t_x = px;
+            *t_y = py;
             sx += px;
             sy += py;
             sm += x * py - y * px;
@@ -372,7 +411,13 @@ pub fn fastsim(
         // elastic energy ½·L_w·|t|² per unit width is released there by slip.
         let t_last2 = px * px + py * py;
         let release = 0.5 * lw * t_last2 / dx;
+        let first = row.start + first;
         distribute_strip_work(ws, first..row.end, work.max(0.0), shape, release, t_last2);
+        ws.first_dissipating[j] = if release > 0.0 {
+            first.min(row.end - 1)
+        } else {
+            first
+        };
         let da = dx * dy;
         f.fx_n += sx * da;
         f.fy_n += sy * da;
@@ -422,40 +467,61 @@ fn distribute_strip_work(
     }
 }
 
-/// The grid of `patch` (cell centres, strip lengths, areas) and the elliptic pressure at the
-/// cell centres normalised so that Σ p·A = N (module doc), into the workspace.
-fn patch_grid(patch: &HertzPatch, ws: &mut FastsimWorkspace, dy: f64) {
-    let (a, b) = (patch.a_m, patch.b_m);
-    let (nx, ny) = (ws.nx, ws.ny);
-    let (inv_a2, inv_b2) = (1.0 / (a * a), 1.0 / (b * b));
+/// The unit-circle grid (a = b = 1) of an nx × ny workspace: cell centres x̂ per element,
+/// strip centres ŷ and cell lengths dx̂ per strip, normalised pressure p̂ per element with
+/// Σ p̂·dx̂·dŷ = 1 (dŷ = 2/ny) — the midpoint rule on √(1 − x̂² − ŷ²), rescaled (module doc).
+fn unit_grid(nx: usize, ny: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+    let dy = 2.0 / ny as f64;
+    let (mut xs, mut ps) = (vec![0.0; nx * ny], vec![0.0; nx * ny]);
+    let (mut ys, mut dxs) = (vec![0.0; ny], vec![0.0; ny]);
     let mut load = 0.0;
     for j in 0..ny {
-        let y = -b + (j as f64 + 0.5) * dy;
-        let aj = a * (1.0 - y * y * inv_b2).max(0.0).sqrt();
+        let y = -1.0 + (j as f64 + 0.5) * dy;
+        let aj = (1.0 - y * y).max(0.0).sqrt();
         let dx = 2.0 * aj / nx as f64;
-        ws.dx_m[j] = dx;
-        let row = j * nx..(j + 1) * nx;
-        let (xs, ps) = (&mut ws.x_m[row.clone()], &mut ws.pressure_pa[row.clone()]);
-        let (ys, areas) = (&mut ws.y_m[row.clone()], &mut ws.area_m2[row]);
-        let mut strip_load = 0.0;
+        (ys[j], dxs[j]) = (y, dx);
+        let mut strip = 0.0;
         for i in 0..nx {
             let x = aj - (i as f64 + 0.5) * dx;
-            let q = 1.0 - x * x * inv_a2 - y * y * inv_b2;
-            let p = patch.p0_pa * q.max(0.0).sqrt();
-            xs[i] = x;
-            ys[i] = y;
-            areas[i] = dx * dy;
-            ps[i] = p;
-            strip_load += p;
+            let p = (1.0 - x * x - y * y).max(0.0).sqrt();
+            xs[j * nx + i] = x;
+            ps[j * nx + i] = p;
+            strip += p;
         }
-        load += strip_load * dx * dy;
+        load += strip * dx * dy;
     }
-    let scale = if load > 0.0 {
-        patch.normal_load_n / load
-    } else {
-        0.0
-    };
-    ws.pressure_pa.iter_mut().for_each(|p| *p *= scale);
+    ps.iter_mut().for_each(|p| *p /= load);
+    (xs, ys, dxs, ps)
+}
+
+/// The grid of `patch` (cell centres, strip lengths, areas) and the elliptic pressure at the
+/// cell centres normalised so that Σ p·A = N (module doc), into the workspace: the unit grid
+/// stretched to the ellipse (x = a·x̂, y = b·ŷ, dx = a·dx̂, p = N/(a·b)·p̂).
+fn patch_grid(patch: &HertzPatch, ws: &mut FastsimWorkspace, dy: f64) {
+    let (a, b) = (patch.a_m, patch.b_m);
+    let nx = ws.nx;
+    let p_scale = patch.normal_load_n / (a * b);
+    for j in 0..ws.ny {
+        let dx = a * ws.unit_dx[j];
+        ws.dx_m[j] = dx;
+        let y = b * ws.unit_y[j];
+        let row = j * nx..(j + 1) * nx;
+        let cells = ws.x_m[row.clone()]
+            .iter_mut()
+            .zip(&mut ws.y_m[row.clone()])
+            .zip(
+                ws.area_m2[row.clone()]
+                    .iter_mut()
+                    .zip(&mut ws.pressure_pa[row.clone()]),
+            )
+            .zip(ws.unit_x[row.clone()].iter().zip(&ws.unit_p[row]));
+        for (((x, ye), (area, p)), (&ux, &up)) in cells {
+            *x = a * ux;
+            *ye = y;
+            *area = dx * dy;
+            *p = p_scale * up;
+        }
+    }
 }
 
 #[cfg(test)]

@@ -168,7 +168,6 @@ impl PointWear {
         };
         fastsim(&patch, &p.creep, self.mu, &self.material, &mut self.ws)
             .map_err(|e| e.to_string())?;
-        self.last_work_n = self.ws.friction_work_n();
         self.last_patch = Some(patch);
         let place = PatchPlacement {
             y_wheel_m: g.y_wheel_m,
@@ -176,13 +175,16 @@ impl PointWear {
             rolling_radius_m: g.rolling_radius_m,
             lateral_direction: if side == 0 { 1.0 } else { -1.0 },
         };
-        acc.add_patch_at_speed(&self.ws, &patch, &place, &self.law, distance_m, speed_mps)
+        let w = acc
+            .add_patch_at_speed(&self.ws, &patch, &place, &self.law, distance_m, speed_mps)
             .map_err(|e| {
                 format!(
                     "wear of the point at wheel y = {:.2} mm: {e}",
                     g.y_wheel_m * 1e3
                 )
-            })
+            })?;
+        self.last_work_n = w.friction_work_n;
+        Ok(w)
     }
 }
 

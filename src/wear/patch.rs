@@ -59,6 +59,9 @@ pub struct PatchWear {
     pub type3_elements: usize,
     /// Dissipating elements (the slip region and the strips' trailing cells).
     pub sliding_elements: usize,
+    /// Frictional work per metre rolled of the patch, Σ_e |t_e|·|γ_e|·A_e (N): the wear law's
+    /// input summed, equal to FASTSIM's `friction_work_n` (slip antiparallel to traction).
+    pub friction_work_n: f64,
 }
 
 /// Wear of one element: Tγ/A (N/mm²), rate (mg/(mm²·m)), mass per metre rolled (mg/m).
@@ -79,19 +82,39 @@ pub struct ElementWear {
 /// Wear of element e of a solved FASTSIM map at vehicle speed V (m/s); zero where the element
 /// does not dissipate (adhesion; the trailing cell of a strip dissipates its edge release).
 pub fn element_wear(ws: &FastsimWorkspace, e: usize, law: &WearLaw, speed_mps: f64) -> ElementWear {
-    if !ws.dissipates(e) {
+    let slip = [ws.slip_x()[e], ws.slip_y()[e]];
+    let traction = [ws.tx_pa()[e], ws.ty_pa()[e]];
+    wear_of(
+        slip,
+        traction,
+        ws.pressure_pa()[e],
+        ws.area_m2()[e],
+        law,
+        speed_mps,
+    )
+}
+
+/// [`element_wear`] of an element given its slip, traction (Pa), pressure (Pa) and area (m²).
+#[inline]
+fn wear_of(
+    [sx, sy]: [f64; 2],
+    [tx, ty]: [f64; 2],
+    pressure_pa: f64,
+    area_m2: f64,
+    law: &WearLaw,
+    speed_mps: f64,
+) -> ElementWear {
+    if sx == 0.0 && sy == 0.0 {
         return ElementWear::default();
     }
     // √(a² + b²) rather than hypot: no overflow risk at these magnitudes, several times faster.
-    let (sx, sy) = (ws.slip_x()[e], ws.slip_y()[e]);
-    let (tx, ty) = (ws.tx_pa()[e], ws.ty_pa()[e]);
     let slip = (sx * sx + sy * sy).sqrt();
     let x = (tx * tx + ty * ty).sqrt() * slip * 1e-6;
-    let rate = law.element_rate_mg_per_mm2_m(x, ws.pressure_pa()[e], slip * speed_mps, slip);
+    let rate = law.element_rate_mg_per_mm2_m(x, pressure_pa, slip * speed_mps, slip);
     ElementWear {
         t_gamma_over_a_n_per_mm2: x,
         rate_mg_per_mm2_m: rate,
-        mass_mg_per_m: rate * ws.area_m2()[e] * 1e6,
+        mass_mg_per_m: rate * area_m2 * 1e6,
         sliding: true,
         type3: slip > TYPE3_SLIP,
     }
@@ -156,16 +179,23 @@ fn deposit(
             y_max_mm: y_hi * 1e3,
         });
     }
-    let (nx, ny) = (ws.nx(), ws.ny());
     let dy = ws.dy_m();
-    for j in 0..ny {
+    let (sx, sy, tx, ty) = (ws.slip_x(), ws.slip_y(), ws.tx_pa(), ws.ty_pa());
+    let (pn, area) = (ws.pressure_pa(), ws.area_m2());
+    for j in 0..ws.ny() {
         let mut strip_mg_per_m = 0.0;
-        for i in 0..nx {
-            let e = ws.index(j, i);
-            let w = element_wear(ws, e, law, speed_mps);
+        // The strip's adhesion cells ahead of its first dissipating one wear nothing; the
+        // rest as zipped slices (no bounds check per element: the hot path).
+        let r = ws.dissipating_cells(j);
+        let cells = (sx[r.clone()].iter().zip(&sy[r.clone()]))
+            .zip(tx[r.clone()].iter().zip(&ty[r.clone()]))
+            .zip(pn[r.clone()].iter().zip(&area[r]));
+        for (((&sx, &sy), (&tx, &ty)), (&pn, &area)) in cells {
+            let w = wear_of([sx, sy], [tx, ty], pn, area, law, speed_mps);
             if w.sliding {
                 out.sliding_elements += 1;
                 out.type3_elements += usize::from(w.type3);
+                out.friction_work_n += w.t_gamma_over_a_n_per_mm2 * area * 1e6;
                 strip_mg_per_m += w.mass_mg_per_m;
             }
         }

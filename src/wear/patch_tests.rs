@@ -359,3 +359,38 @@ fn patch_mass_loss_converges_with_the_grid() {
         assert!(m20 > 0.0 && change < 0.03, "case {}: {m20} vs {m80}", k + 1);
     }
 }
+
+/// The patch's frictional work summed with its wear, Σ |t|·|γ|·A over the dissipating
+/// elements it visits, equals FASTSIM's own Σ −t·s·A over every element (the strips' energy
+/// balance): the local slip is antiparallel to the traction on every dissipating cell, and the
+/// adhesion cells the wear skips carry no slip. Pure creepage, combined creepage, strong spin
+/// and a near-adhesion case (the work on the trailing cells alone); only summation order
+/// differs, so 1e-12 relative.
+#[test]
+fn wear_sums_the_same_friction_work_as_fastsim() {
+    let p = s1002();
+    let mut ws = FastsimWorkspace::new(20, 20).unwrap();
+    let law = WearLaw::seed();
+    for (xi, eta, phi) in [
+        (2e-3, 0.0, 0.0),
+        (1e-3, -2e-3, 0.1),
+        (0.0, 5e-4, 2.0),
+        (-3e-5, 1e-5, 0.0),
+    ] {
+        let creep = Creepages {
+            xi,
+            eta,
+            phi_per_m: phi,
+        };
+        let (patch, place) = solved_patch(&p, 0.0, 8e4, creep, &mut ws);
+        let mut acc = WearAccumulator::new(&p, 1e-4).unwrap();
+        let w = acc.add_patch(&ws, &patch, &place, &law, 1.0).unwrap();
+        let expect = ws.friction_work_n();
+        assert!(expect > 0.0, "{creep:?}");
+        assert!(
+            (w.friction_work_n - expect).abs() <= 1e-12 * expect,
+            "{creep:?}: {} vs {expect}",
+            w.friction_work_n
+        );
+    }
+}
