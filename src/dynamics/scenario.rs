@@ -168,6 +168,35 @@ impl Scenario {
         self.set_wheels_over(wheels, &opts)
     }
 
+    /// As [`Self::set_wheels`], taking `other`'s tables when `other` built them from the same
+    /// inputs — these profiles, the same rails, table options, material and normal model — so
+    /// that they are a copy of the same deterministic build, bit for bit; otherwise builds them.
+    /// The cases of a mixed closed loop share the current profiles: one build serves all.
+    pub fn set_wheels_like(
+        &mut self,
+        wheels: Vec<WheelsetProfiles>,
+        other: &Scenario,
+    ) -> Result<(), ScenarioError> {
+        let same_inputs = other.wheels == wheels
+            && other.rails == self.rails
+            && other.table_options == self.table_options
+            && other.contact.material == self.contact.material
+            && other.model.contact.normal_model == self.model.contact.normal_model
+            && other.tables.len() == wheels.len()
+            && other
+                .tables
+                .iter()
+                .all(|t| t.options() == &other.table_options);
+        if !same_inputs {
+            return self.set_wheels(wheels);
+        }
+        self.tables = other.tables.clone();
+        self.contact_tables = other.contact_tables.clone();
+        self.elastic_tables = other.elastic_tables.clone();
+        self.wheels = wheels;
+        Ok(())
+    }
+
     /// As [`Self::set_wheels`], with tables over ±`y_max_m` only (clamped to the full range,
     /// rounded up to a whole row). For strategies that do not run the dynamics on these profiles
     /// (the statistical wear methods need the geometry only near the centre, for the equivalent

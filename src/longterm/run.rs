@@ -472,7 +472,16 @@ impl WearRun {
             .collect();
         let wheels = Self::wheelsets(&self.sc, &new)?;
         let it = leader.state.iteration;
-        Self::set_fresh(&mut self.sc, wheels, it, leader.state.distance_m(), true)?;
+        // The leader built its tables fresh on these profiles (`set_fresh`): where the inputs
+        // match, its tables are the ones a fresh build here would give.
+        self.sc.tables.clear();
+        self.sc
+            .set_wheels_like(wheels, &leader.sc)
+            .map_err(|error| LongtermError::Scenario {
+                iteration: it,
+                distance_km: leader.state.distance_m() * 1e-3,
+                error,
+            })?;
         self.state.iteration = it;
         self.state.current = leader.state.current.clone();
         self.state.stage_s.tables_s += tables.elapsed().as_secs_f64();
