@@ -291,4 +291,47 @@ fn bad_service_profiles_are_refused_with_the_case_named() {
         !o.status.success() && err.contains("--members must be ≥ 1"),
         "{err}"
     );
+    let o = wheelwear(&[
+        "life",
+        p.to_str().unwrap(),
+        "--max-depth-step-mm",
+        "0",
+        "--out",
+        dir.join("s0").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("--max-depth-step-mm must be in (0, 10] mm"),
+        "{err}"
+    );
+}
+
+/// `--max-depth-step-mm` replaces the profile's update step, and the run records the step it
+/// used (service.json and the members' checkpoints), so a step-convergence study is the same
+/// profile run with the step halved.
+#[test]
+fn the_update_step_flag_overrides_the_profile_and_is_recorded() {
+    let dir = scratch("step");
+    let p = ensemble_profile(&dir, 600.0);
+    let out = dir.join("out");
+    run_ok(&[
+        "life",
+        p.to_str().unwrap(),
+        "--members",
+        "1",
+        "--max-depth-step-mm",
+        "0.025",
+        "--stop-after-updates",
+        "1",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let service = std::fs::read_to_string(out.join("service.json")).unwrap();
+    assert!(
+        service.contains("\"max_depth_step_mm\": 0.025"),
+        "{service}"
+    );
+    let state = std::fs::read_to_string(out.join("members/m000/checkpoint/state.json")).unwrap();
+    assert!(state.contains("\"max_depth_step_m\":0.000025"), "{state}");
 }

@@ -39,6 +39,10 @@ pub struct LifeArgs {
     /// Keep finished members and continue interrupted ones from their checkpoints.
     #[arg(long)]
     resume: bool,
+    /// Largest wear depth of one profile update (mm; overrides the profile's
+    /// `max_depth_step_mm`): halve it to check the life's convergence in the update step.
+    #[arg(long, value_name = "MM", value_parser = super::number::finite)]
+    max_depth_step_mm: Option<f64>,
     /// Output folder [default: reports/out/life/<profile name>].
     #[arg(long)]
     out: Option<PathBuf>,
@@ -162,7 +166,14 @@ pub fn run(a: LifeArgs) -> anyhow::Result<()> {
             .map(wheelwear::builtin::Builtin::path)
             .context("the default service profile is not built in")?,
     };
-    let profile = read_profile(&path)?;
+    let mut profile = read_profile(&path)?;
+    if let Some(step) = a.max_depth_step_mm {
+        anyhow::ensure!(
+            step > 0.0 && step <= 10.0,
+            "--max-depth-step-mm must be in (0, 10] mm, got {step}"
+        );
+        profile.max_depth_step_mm = Some(step);
+    }
     let shard = a
         .shard
         .as_deref()
