@@ -11,6 +11,13 @@
 //! the wear is computed (no second contact solve): the closed loop's lap, the class methods'
 //! lap (each sample carries its class's values, the class's mass split evenly over its samples),
 //! the real-time method's last (possibly fractional) lap.
+//!
+//! Where the trace comes from a time history, each wheel's row also carries its wheelset's state
+//! over the segment: the mean lateral displacement relative to the rails, the mean yaw relative
+//! to the track (the angle of attack, signed as the history's yaw), and per direction x, y the
+//! share of samples in which the wheel's Lenoir-link axlebox friction slides: the transmitted
+//! friction force at its bound, |F| ≥ 0.99·B (`dynamics::lenoir`: below the stick limit f₀·B
+//! the slider does not move at all; the share between is the ramp). Empty without Lenoir links.
 
 use super::error::wheel_label;
 use crate::dynamics::TimeHistory;
@@ -46,6 +53,11 @@ pub struct LapTrace {
     /// `y_rel_m[w][k]`: lateral displacement of wheelset w relative to the rails (m), when the
     /// trace comes from a time history (empty otherwise).
     pub y_rel_m: Vec<Vec<f64>>,
+    /// `yaw_rad[w][k]`: yaw of wheelset w relative to the track (rad), with `y_rel_m`.
+    pub yaw_rad: Vec<Vec<f64>>,
+    /// `lenoir_ratio[2·w + side][k]`: the wheel's axlebox Lenoir friction |F|/B in x and y
+    /// (NaN where the bound is zero: no Lenoir link), with `y_rel_m`.
+    pub lenoir_ratio: Vec<Vec<[f64; 2]>>,
     /// Class methods: `classes[w][c][side]`, what class c of wheelset w did over the lap (its
     /// Tγ and its whole mass); empty for the other methods.
     pub classes: Vec<Vec<[SampleWear; 2]>>,
@@ -62,6 +74,8 @@ impl LapTrace {
             curvature_1_per_m: curvature,
             wheels: vec![vec![SampleWear::default(); n]; n_wheels],
             y_rel_m: Vec::new(),
+            yaw_rad: Vec::new(),
+            lenoir_ratio: Vec::new(),
             classes: Vec::new(),
             laps,
         }
@@ -77,6 +91,27 @@ impl LapTrace {
         );
         t.y_rel_m = (0..n_wheels / 2)
             .map(|w| h.samples.iter().map(|s| s.wheelsets[w].y_rel_m).collect())
+            .collect();
+        t.yaw_rad = (0..n_wheels / 2)
+            .map(|w| h.samples.iter().map(|s| s.wheelsets[w].yaw_rad).collect())
+            .collect();
+        t.lenoir_ratio = (0..n_wheels)
+            .map(|k| {
+                h.samples
+                    .iter()
+                    .map(|s| {
+                        let ws = &s.wheelsets[k / 2];
+                        let (f, b) = (ws.lenoir_n[k % 2], ws.lenoir_bound_n[k % 2]);
+                        std::array::from_fn(|d| {
+                            if b[d] > 0.0 {
+                                f[d].abs() / b[d]
+                            } else {
+                                f64::NAN
+                            }
+                        })
+                    })
+                    .collect()
+            })
             .collect();
         t
     }
@@ -145,10 +180,21 @@ pub struct SectionRow {
     pub mass_mg_per_lap: f64,
     /// The segment's share of the wheel's lap mass (0–1; NaN when the wheel did not wear).
     pub share_of_wear: f64,
+    /// Mean lateral displacement of the wheel's wheelset relative to the rails (mm; NaN without
+    /// a time history or sample).
+    pub y_mm_mean: f64,
+    /// Mean yaw of the wheelset relative to the track, the angle of attack (mrad; NaN as above).
+    pub angle_of_attack_mrad_mean: f64,
+    /// Share of the samples in which the wheel's axlebox Lenoir friction slides in x and in y
+    /// (|F| ≥ [`LENOIR_SLIDING_RATIO`]·B; NaN without Lenoir links).
+    pub lenoir_slip_share: [f64; 2],
 }
 
+/// A Lenoir friction direction counts as sliding at |F| ≥ this × its bound (module doc).
+pub const LENOIR_SLIDING_RATIO: f64 = 0.99;
+
 /// The `sections.csv` header.
-pub const SECTIONS_HEADER: [&str; 9] = [
+pub const SECTIONS_HEADER: [&str; 13] = [
     "segment",
     "kind",
     "radius_m",
@@ -158,6 +204,10 @@ pub const SECTIONS_HEADER: [&str; 9] = [
     "t_gamma_max_n",
     "mass_mg_per_lap",
     "share_of_wear",
+    "y_mm_mean",
+    "angle_of_attack_mrad_mean",
+    "lenoir_x_slip_share",
+    "lenoir_y_slip_share",
 ];
 
 fn kind_name(k: SegmentKind) -> &'static str {
@@ -186,7 +236,25 @@ pub fn sections(trace: &LapTrace, track: &Track, wheelset_x_m: &[f64]) -> Vec<Se
     for (j, g) in segs.iter().enumerate() {
         for (k, w) in trace.wheels.iter().enumerate() {
             let (mut n, mut sum, mut max, mut mass) = (0usize, 0.0, f64::NAN, 0.0);
-            for (s, _) in w.iter().zip(&seg_of[k / 2]).filter(|(_, seg)| **seg == j) {
+            let (mut y, mut yaw) = (0.0, 0.0);
+            let (mut slid, mut with_link) = ([0usize; 2], [0usize; 2]);
+            let states = !trace.y_rel_m.is_empty();
+            for (i, (s, _)) in w
+                .iter()
+                .zip(&seg_of[k / 2])
+                .enumerate()
+                .filter(|(_, (_, seg))| **seg == j)
+            {
+                if states {
+                    y += trace.y_rel_m[k / 2][i];
+                    yaw += trace.yaw_rad[k / 2][i];
+                    for (d, r) in trace.lenoir_ratio[k][i].iter().enumerate() {
+                        if r.is_finite() {
+                            with_link[d] += 1;
+                            slid[d] += usize::from(*r >= LENOIR_SLIDING_RATIO);
+                        }
+                    }
+                }
                 n += 1;
                 sum += s.t_gamma_n;
                 max = if n == 1 {
@@ -208,10 +276,17 @@ pub fn sections(trace: &LapTrace, track: &Track, wheelset_x_m: &[f64]) -> Vec<Se
                 t_gamma_max_n: max,
                 mass_mg_per_lap: mass,
                 share_of_wear: if total > 0.0 { mass / total } else { f64::NAN },
+                y_mm_mean: mean_of(y * 1e3, if states { n } else { 0 }),
+                angle_of_attack_mrad_mean: mean_of(yaw * 1e3, if states { n } else { 0 }),
+                lenoir_slip_share: std::array::from_fn(|d| mean_of(slid[d] as f64, with_link[d])),
             });
         }
     }
     rows
+}
+
+fn mean_of(sum: f64, n: usize) -> f64 {
+    if n > 0 { sum / n as f64 } else { f64::NAN }
 }
 
 /// Histogram of `y_m` in bins of `bin_m` aligned on multiples of it: (lower edge, upper edge,
@@ -259,6 +334,10 @@ pub fn section_fields(rows: &[SectionRow]) -> Vec<Vec<String>> {
                 f(r.t_gamma_max_n),
                 f(r.mass_mg_per_lap),
                 f(r.share_of_wear),
+                f(r.y_mm_mean),
+                f(r.angle_of_attack_mrad_mean),
+                f(r.lenoir_slip_share[0]),
+                f(r.lenoir_slip_share[1]),
             ]
         })
         .collect()
@@ -316,6 +395,71 @@ mod tests {
         let ahead = sections(&t, &track, &[50.0]);
         assert_eq!(share(&ahead, 3), 0.75);
         assert_eq!(share(&ahead, 4), 0.25);
+    }
+
+    /// The wheelset's state averages over the segment's own samples: on the curve (s in
+    /// [150, 350) m) the wheelset sits 4 mm out at 3 mrad, elsewhere at 1 mm and 0; the left
+    /// axlebox's lateral friction is at its bound (ratio 1) on the curve's first half only and
+    /// its longitudinal one at 0.98 (the stick-slip ramp, below the 0.99 of sliding), so the
+    /// shares are exact fractions of whole samples. The right wheel has no link (zero bound):
+    /// NaN, written as an empty field. A trace without states leaves all four NaN.
+    #[test]
+    fn wheelset_states_average_over_each_segment() {
+        let track = Track::from_toml_str(LINE, Path::new("")).unwrap();
+        let mut t = trace(&track);
+        let on_curve: Vec<bool> = t.s_m.iter().map(|s| (150.0..350.0).contains(s)).collect();
+        t.y_rel_m = vec![
+            on_curve
+                .iter()
+                .map(|&c| if c { 4e-3 } else { 1e-3 })
+                .collect(),
+        ];
+        t.yaw_rad = vec![
+            on_curve
+                .iter()
+                .map(|&c| if c { 3e-3 } else { 0.0 })
+                .collect(),
+        ];
+        t.lenoir_ratio = vec![
+            t.s_m
+                .iter()
+                .map(|&s| {
+                    [
+                        0.98,
+                        if (150.0..250.0).contains(&s) {
+                            1.0
+                        } else {
+                            0.3
+                        },
+                    ]
+                })
+                .collect(),
+            vec![[f64::NAN; 2]; t.s_m.len()],
+        ];
+        let rows = sections(&t, &track, &[0.0]);
+        let row = |seg: usize, wheel: &str| {
+            rows.iter()
+                .find(|r| r.segment == seg && r.wheel == wheel)
+                .unwrap()
+        };
+        let curve = row(3, "1L");
+        assert!((curve.y_mm_mean - 4.0).abs() < 1e-12, "{curve:?}");
+        assert!((curve.angle_of_attack_mrad_mean - 3.0).abs() < 1e-12);
+        assert_eq!(curve.lenoir_slip_share, [0.0, 0.5]);
+        let straight = row(1, "1L");
+        assert!((straight.y_mm_mean - 1.0).abs() < 1e-12);
+        assert_eq!(straight.angle_of_attack_mrad_mean, 0.0);
+        assert_eq!(straight.lenoir_slip_share, [0.0, 0.0]);
+        assert!(row(3, "1R").lenoir_slip_share.iter().all(|v| v.is_nan()));
+        let fields = section_fields(&rows);
+        assert_eq!(fields[0].len(), SECTIONS_HEADER.len());
+        let r3 = rows
+            .iter()
+            .position(|r| r.segment == 3 && r.wheel == "1R")
+            .unwrap();
+        assert_eq!(fields[r3][11], "");
+        let bare = sections(&trace(&track), &track, &[0.0]);
+        assert!(bare[4].y_mm_mean.is_nan() && bare[4].lenoir_slip_share[1].is_nan());
     }
 
     /// Sections partition the samples: per wheel the masses sum to the lap total (exactly: the

@@ -117,6 +117,10 @@ pub fn case_figures(
     if let Some(t) = run.lap_trace() {
         let m = st.options.method.name();
         wear_figures::t_gamma(out, t, &format!("Tγ along the last evaluated lap ({m})"))?;
+        for w in 0..t.y_rel_m.len() {
+            let title = format!("Wheelset {} along the last evaluated lap ({m})", w + 1);
+            wear_figures::wheelset_states(out, t, w, &title)?;
+        }
         if st.options.method.uses_classes() && !run.classes().is_empty() {
             let bin = crate::longterm::results::LATERAL_BIN_M;
             wear_figures::classes(out, t, run.classes(), m, bin)?;

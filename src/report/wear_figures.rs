@@ -91,6 +91,52 @@ pub fn t_gamma(dir: &Path, trace: &LapTrace, title: &str) -> Result<(), FigureEr
     save(&fig, dir, "t_gamma").map(|_| ())
 }
 
+/// `wheelset{n}.png/.svg`: where wheelset n's wear comes from along the lap — its lateral
+/// displacement relative to the rails and its angle of attack, both wheels' Tγ, their axlebox
+/// Lenoir friction |F|/B in y (1 = sliding; without links the panel is left out), curvature
+/// beneath. Nothing without a time-history trace.
+pub fn wheelset_states(
+    dir: &Path,
+    trace: &LapTrace,
+    w: usize,
+    title: &str,
+) -> Result<(), FigureError> {
+    if trace.y_rel_m.len() <= w || trace.wheels.len() < 2 * w + 2 {
+        return Ok(());
+    }
+    let along = |v: &[f64], k: f64| -> Vec<(f64, f64)> {
+        trace.s_m.iter().zip(v).map(|(s, x)| (*s, x * k)).collect()
+    };
+    let y = Panel::new("vehicle position s (m)", "lateral y (mm)")
+        .with(Series::line("y", along(&trace.y_rel_m[w], 1e3)));
+    let yaw = Panel::new("vehicle position s (m)", "angle of attack (mrad)")
+        .with(Series::line("ψ", along(&trace.yaw_rad[w], 1e3)).colored(1));
+    let mut tg = Panel::new("vehicle position s (m)", "Tγ (N)");
+    let mut lenoir = Panel::new("vehicle position s (m)", "Lenoir |F|/B, y");
+    for side in 0..2 {
+        let k = 2 * w + side;
+        let label = wheel_label(w, side);
+        let t: Vec<f64> = trace.wheels[k].iter().map(|x| x.t_gamma_n).collect();
+        tg.series
+            .push(Series::line(&label, along(&t, 1.0)).colored(side));
+        if let Some(r) = trace.lenoir_ratio.get(k) {
+            let r: Vec<f64> = r.iter().map(|d| d[1]).collect();
+            if r.iter().any(|v| v.is_finite()) {
+                lenoir
+                    .series
+                    .push(Series::line(&label, along(&r, 1.0)).colored(side));
+            }
+        }
+    }
+    let mut fig = Figure::new(title, y).stacked(yaw).stacked(tg);
+    if !lenoir.series.is_empty() {
+        lenoir.y_range = Some((0.0, 1.1));
+        fig = fig.stacked(lenoir);
+    }
+    let fig = fig.stacked(curvature_panel(&trace.s_m, &trace.curvature_1_per_m));
+    save(&fig, dir, &format!("wheelset{}", w + 1)).map(|_| ())
+}
+
 /// The class-boundary Y values of a wheelset's classes (mm): each class's lowest Y, and the
 /// last class's highest.
 pub fn boundaries_mm(ranges_mm: &[(f64, f64)]) -> Vec<f64> {
