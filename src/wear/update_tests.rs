@@ -239,3 +239,55 @@ fn gaussian_smoothing_has_the_stated_variance() {
         / m;
     assert!((var - 1e-6).abs() < 0.15e-6, "variance {var} m²");
 }
+
+/// The update is consistent: removing a worn layer (1 mm peaks on the tread, the flange root
+/// and the flank, default smoothing) in n thin updates converges as n grows — the profile after
+/// 64 and after 256 updates differs by less than 5 µm anywhere, and the worn area by < 0.1 %
+/// (their largest distance from the single update, on the steep flank at y = −38 mm, is 232,
+/// 237 and 239 µm after 16, 64 and 256 updates: a thick layer removed along the old normals
+/// is the first-order error, and it converges). So a
+/// closed loop's dependence on its update step comes from the wear–dynamics feedback, not from
+/// the update's mechanics (no per-update smoothing or re-gridding drift).
+#[test]
+fn thin_updates_converge_to_one_removal() {
+    let p0 = Profile::s1002();
+    let layer = |acc: &WearAccumulator, total_m: f64| -> Vec<f64> {
+        acc.grid_y_m()
+            .iter()
+            .map(|&y| {
+                let g = |c: f64, s: f64| (-(y - c) * (y - c) / (2.0 * s * s)).exp();
+                total_m * (g(0.0, 8e-3) + g(-0.030, 3e-3) + 0.7 * g(-0.036, 2e-3))
+            })
+            .collect()
+    };
+    let worn = |n: usize| -> Profile {
+        let mut p = p0.clone();
+        for _ in 0..n {
+            let mut acc = WearAccumulator::new(&p, 1e-4).unwrap();
+            let d = layer(&acc, 1e-3 / n as f64);
+            acc.add_depth_m(&d, R0_M).unwrap();
+            p = update_profile(&p, &acc, &UpdateOptions::default())
+                .unwrap()
+                .0;
+        }
+        p
+    };
+    let ys: Vec<f64> = (-400..=500).map(|k| k as f64 * 1e-4).collect();
+    let gap = |a: &Profile, b: &Profile| {
+        ys.iter()
+            .map(|&y| (a.z_at(y) - b.z_at(y)).abs())
+            .fold(0.0, f64::max)
+    };
+    let area = |p: &Profile| {
+        ys.iter()
+            .map(|&y| (p.z_at(y) - p0.z_at(y)) * 1e-4)
+            .sum::<f64>()
+    };
+    let (one, fine, finer) = (worn(1), worn(64), worn(256));
+    assert!(gap(&fine, &finer) < 5e-6, "{}", gap(&fine, &finer));
+    assert!((area(&fine) / area(&finer) - 1.0).abs() < 1e-3);
+    assert!(
+        gap(&one, &finer) > 1e-4,
+        "a single thick update differs on the flank"
+    );
+}
