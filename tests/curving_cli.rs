@@ -10,7 +10,7 @@ use std::sync::OnceLock;
 
 const HEADER: &str = "segment,radius_m,cant_mm,speed_mps,cant_deficiency_mm,wheelset,\
                       angle_of_attack_mrad,y_mm,wheel,y_over_q_mean,y_over_q_max,q_mean_kn,\
-                      t_gamma_mean_n,samples";
+                      t_gamma_mean_n,samples,bogie_yaw_rel_mrad";
 
 /// One `simulate --curving` run kept for the tests that read it.
 struct Run {
@@ -98,7 +98,8 @@ fn curving_flag_writes_the_documented_columns_and_summary_key() {
     let c = run.curve();
     let ws = run.ws(0);
     for (row, label) in rows.iter().zip(["1L", "1R"]) {
-        assert_eq!(row.len(), 14);
+        assert_eq!(row.len(), 15);
+        assert_eq!(row[14], "", "the suspended wheelset has no bogie");
         assert_eq!((row[0], row[1], row[5], row[8]), ("3", "500", "1", label));
         let num = |k: usize| row[k].parse::<f64>().unwrap();
         assert_eq!(num(6), f(&ws["angle_of_attack_mrad"]));
@@ -331,4 +332,28 @@ fn mirrored_curve_mirrors_the_y25_wagons_curving() {
         t_gamma_n: 1.0,
     };
     assert_mirrored(y25_left(), &right, &tol);
+}
+
+/// The Y25's bogies yaw against the carbody by the chord geometry of a curve: with pivots at
+/// ±a_p = ±7.1 m on R500 the leading bogie turns +a_p/R = 14.2 mrad toward the inside and the
+/// trailing one −a_p/R. Their difference is 2a_p/R plus the difference of the two bogies' own
+/// yaws against their track tangents (each about its wheelsets' mean angle of attack, ~1 mrad),
+/// hence 10 %; each alone also carries the carbody's yaw against the chord (its two bogies sit at
+/// different lateral offsets), hence 20 %. Both wheelsets of a bogie report the same bogie.
+#[test]
+fn y25_bogies_yaw_against_the_carbody_by_the_chord_geometry() {
+    let run = y25_left();
+    let a_p = vehicle_key("vehicles/y25.toml", "carbody", "bogie_semi_spacing_m");
+    let chord = a_p / 500.0 * 1e3;
+    let b = |w: usize| f(&run.ws(w)["bogie_yaw_rel_mrad"]);
+    assert!(b(0).is_finite() && b(2).is_finite());
+    assert!((b(0) - b(1)).abs() < 1e-2 * chord, "{} {}", b(0), b(1));
+    assert!((b(2) - b(3)).abs() < 1e-2 * chord, "{} {}", b(2), b(3));
+    assert!(
+        ((b(0) - b(2)) / (2.0 * chord) - 1.0).abs() < 0.10,
+        "{} {} against ±{chord}",
+        b(0),
+        b(2)
+    );
+    assert!((b(0) / chord - 1.0).abs() < 0.2 && (b(2) / chord + 1.0).abs() < 0.2);
 }

@@ -14,7 +14,7 @@ use wheelwear::output::write_csv_text;
 use wheelwear::report::{Figure, Panel, Series, Style, save};
 
 /// The `curving.csv` header.
-pub const CURVING_HEADER: [&str; 14] = [
+pub const CURVING_HEADER: [&str; 15] = [
     "segment",
     "radius_m",
     "cant_mm",
@@ -29,12 +29,15 @@ pub const CURVING_HEADER: [&str; 14] = [
     "q_mean_kn",
     "t_gamma_mean_n",
     "samples",
+    "bogie_yaw_rel_mrad",
 ];
 
 /// What the summary's `curving` array and the files say about their conventions.
 pub const CONVENTIONS: &str = "per constant-radius curve body, its first 20 % left out as the \
     entry transient; each wheelset at its own position; angle_of_attack_mrad > 0: leading end \
     toward the outer rail (under-radial), = -sgn(curvature) x yaw relative to the track tangent; \
+    bogie_yaw_rel_mrad: the wheelset's bogie relative to the carbody, > 0 toward the curve's \
+    inside (chord geometry: +a_p/R leading, -a_p/R trailing bogie), empty without a centre bowl; \
     y_mm > 0 toward the outer rail; radius_m > 0 left-hand curve; cant_mm outer rail over inner; \
     cant_deficiency_mm > 0 above the balanced speed; Y/Q with Y > 0 pushing the rail outward, over \
     samples with Q > 0; t_gamma_mean_n: the wear law's T-gamma (FASTSIM friction work per metre, \
@@ -108,6 +111,7 @@ pub fn write(
                     f(wh.q_mean_kn),
                     f(wh.t_gamma_mean_n),
                     ws.samples.to_string(),
+                    f(ws.bogie_yaw_rel_mrad),
                 ]);
             }
         }

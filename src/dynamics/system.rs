@@ -76,6 +76,12 @@ pub struct WheelsetState {
     pub axlebox_friction_elastic_n: [[f64; 3]; 2],
     /// Friction bound μ_L × spring force of the same (N).
     pub axlebox_friction_bound_n: [[f64; 3]; 2],
+    /// Yaw of the bogie carrying this wheelset relative to the carbody (rad; NaN without a
+    /// centre bowl): the bodies' yaws relative to their own track points plus the track's
+    /// heading change between them (mean curvature × distance).
+    pub bogie_yaw_rel_rad: f64,
+    /// The bogie's centre-bowl yaw friction |M|/B (NaN without a bowl): 1 slides.
+    pub bowl_friction_ratio: f64,
 }
 
 /// Half the base of the central differences that give the irregularity rates (m).
@@ -130,6 +136,9 @@ pub struct System<'a> {
     element_track_body: Vec<Option<usize>>,
     /// Per wheelset: element indices of its (left, right) axlebox.
     axleboxes: Vec<[Option<usize>; 2]>,
+    /// Per wheelset: the centre bowl of the bogie its axleboxes hang from — (bowl element, bogie
+    /// body, carbody body) — for the record; None without a bowl.
+    bowls: Vec<Option<[usize; 3]>>,
     scratch: RefCell<Vec<ContactScratch>>,
     /// Track and irregularity lookups of the last time evaluated (the Newton iterations and the
     /// Jacobian's perturbed evaluations of one step share t).
@@ -196,7 +205,7 @@ impl<'a> System<'a> {
             .iter()
             .map(|e| model.bodies.iter().position(|b| b.x_m == e.point_m[0]))
             .collect();
-        let axleboxes = model
+        let axleboxes: Vec<[Option<usize>; 2]> = model
             .wheelsets
             .iter()
             .map(|ws| {
@@ -208,6 +217,21 @@ impl<'a> System<'a> {
                     })
                 };
                 [find(true), find(false)]
+            })
+            .collect();
+        let bowls = axleboxes
+            .iter()
+            .map(|ab: &[Option<usize>; 2]| {
+                let crate::vehicle::Attach::Body(bogie) = model.elements[ab[0]?].a else {
+                    return None;
+                };
+                let ie = model.elements.iter().position(|e| {
+                    e.b == bogie && matches!(e.law, crate::vehicle::Law::CentreBowl(_))
+                })?;
+                match model.elements[ie].a {
+                    crate::vehicle::Attach::Body(car) => Some([ie, bogie, car]),
+                    crate::vehicle::Attach::Ground => None,
+                }
             })
             .collect();
         Ok(Self {
@@ -225,6 +249,7 @@ impl<'a> System<'a> {
             centre_samples: tables.iter().map(|t| t.lookup(0.0)).collect(),
             element_track_body,
             axleboxes,
+            bowls,
             scratch: RefCell::new(scratch),
             at_t: RefCell::new(TrackAt {
                 t: f64::NAN,

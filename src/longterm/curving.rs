@@ -98,6 +98,10 @@ pub struct WheelsetCurving {
     pub angle_of_attack_mrad: f64,
     /// Mean lateral position from the track centre line (mm; + toward the outer rail).
     pub y_mm: f64,
+    /// Mean yaw of the wheelset's bogie relative to the carbody (mrad; + toward the curve's
+    /// inside, = sgn(curvature) × yaw: the chord geometry gives the leading bogie +a_p/R and the
+    /// trailing one −a_p/R, a_p the pivots' half-spacing; NaN without a centre bowl).
+    pub bogie_yaw_rel_mrad: f64,
     /// Samples of this wheelset in the window.
     pub samples: usize,
     /// Wheels (left, right).
@@ -140,6 +144,9 @@ struct Sums {
     n: usize,
     psi: f64,
     y: f64,
+    /// Bogie yaw relative to the carbody: sum and count of the samples that have one.
+    bogie: f64,
+    nb: usize,
     /// Per wheel: Y/Q sum, Y/Q max, Y/Q count, Q sum, Tγ sum.
     wheel: [[f64; 5]; 2],
 }
@@ -186,6 +193,10 @@ pub fn curving(
             acc.n += 1;
             acc.psi += sg * ws.yaw_rad;
             acc.y += sg * ws.y_m;
+            if ws.bogie_yaw_rel_rad.is_finite() {
+                acc.bogie -= sg * ws.bogie_yaw_rel_rad;
+                acc.nb += 1;
+            }
             for (side, wh) in ws.wheels.iter().enumerate() {
                 let a = &mut acc.wheel[side];
                 if wh.q_n > 0.0 {
@@ -231,6 +242,7 @@ pub fn curving(
                             wheelset: w + 1,
                             angle_of_attack_mrad: mean(a.psi, n) * 1e3,
                             y_mm: mean(a.y, n) * 1e3,
+                            bogie_yaw_rel_mrad: mean(a.bogie, a.nb as f64) * 1e3,
                             samples: a.n,
                             wheels: std::array::from_fn(|side| {
                                 let b = &a.wheel[side];
@@ -337,6 +349,8 @@ mod tests {
             lenoir_n: [[0.0; 3]; 2],
             lenoir_elastic_n: [[0.0; 3]; 2],
             lenoir_bound_n: [[0.0; 3]; 2],
+            bogie_yaw_rel_rad: f64::NAN,
+            bowl_friction_ratio: f64::NAN,
         }
     }
 

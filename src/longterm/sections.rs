@@ -18,6 +18,8 @@
 //! share of samples in which the wheel's Lenoir-link axlebox friction slides: the transmitted
 //! friction force at its bound, |F| ≥ 0.99·B (`dynamics::lenoir`: below the stick limit f₀·B
 //! the slider does not move at all; the share between is the ramp). Empty without Lenoir links.
+//! Likewise the yaw of the wheelset's bogie relative to the carbody and the share of samples its
+//! centre bowl's yaw friction (plate and side bearers) slides; empty without a bowl.
 
 use super::error::wheel_label;
 use crate::dynamics::TimeHistory;
@@ -58,6 +60,11 @@ pub struct LapTrace {
     /// `lenoir_ratio[2·w + side][k]`: the wheel's axlebox Lenoir friction |F|/B in x and y
     /// (NaN where the bound is zero: no Lenoir link), with `y_rel_m`.
     pub lenoir_ratio: Vec<Vec<[f64; 2]>>,
+    /// `bogie_yaw_rad[w][k]`: yaw of wheelset w's bogie relative to the carbody (rad; NaN
+    /// without a centre bowl), with `y_rel_m`.
+    pub bogie_yaw_rad: Vec<Vec<f64>>,
+    /// `bowl_ratio[w][k]`: that bogie's centre-bowl yaw friction |M|/B (NaN without a bowl).
+    pub bowl_ratio: Vec<Vec<f64>>,
     /// Class methods: `classes[w][c][side]`, what class c of wheelset w did over the lap (its
     /// Tγ and its whole mass); empty for the other methods.
     pub classes: Vec<Vec<[SampleWear; 2]>>,
@@ -76,6 +83,8 @@ impl LapTrace {
             y_rel_m: Vec::new(),
             yaw_rad: Vec::new(),
             lenoir_ratio: Vec::new(),
+            bogie_yaw_rad: Vec::new(),
+            bowl_ratio: Vec::new(),
             classes: Vec::new(),
             laps,
         }
@@ -95,6 +104,13 @@ impl LapTrace {
         t.yaw_rad = (0..n_wheels / 2)
             .map(|w| h.samples.iter().map(|s| s.wheelsets[w].yaw_rad).collect())
             .collect();
+        let per_wheelset = |f: &dyn Fn(&crate::dynamics::WheelsetSample) -> f64| {
+            (0..n_wheels / 2)
+                .map(|w| h.samples.iter().map(|s| f(&s.wheelsets[w])).collect())
+                .collect::<Vec<Vec<f64>>>()
+        };
+        t.bogie_yaw_rad = per_wheelset(&|ws| ws.bogie_yaw_rel_rad);
+        t.bowl_ratio = per_wheelset(&|ws| ws.bowl_friction_ratio);
         t.lenoir_ratio = (0..n_wheels)
             .map(|k| {
                 h.samples
@@ -188,13 +204,18 @@ pub struct SectionRow {
     /// Share of the samples in which the wheel's axlebox Lenoir friction slides in x and in y
     /// (|F| ≥ [`LENOIR_SLIDING_RATIO`]·B; NaN without Lenoir links).
     pub lenoir_slip_share: [f64; 2],
+    /// Mean yaw of the wheelset's bogie relative to the carbody (mrad; NaN without a bowl).
+    pub bogie_yaw_mrad_mean: f64,
+    /// Share of the samples in which that bogie's centre-bowl friction slides (|M| ≥
+    /// [`LENOIR_SLIDING_RATIO`]·B; NaN without a bowl).
+    pub bowl_slip_share: f64,
 }
 
 /// A Lenoir friction direction counts as sliding at |F| ≥ this × its bound (module doc).
 pub const LENOIR_SLIDING_RATIO: f64 = 0.99;
 
 /// The `sections.csv` header.
-pub const SECTIONS_HEADER: [&str; 13] = [
+pub const SECTIONS_HEADER: [&str; 15] = [
     "segment",
     "kind",
     "radius_m",
@@ -208,6 +229,8 @@ pub const SECTIONS_HEADER: [&str; 13] = [
     "angle_of_attack_mrad_mean",
     "lenoir_x_slip_share",
     "lenoir_y_slip_share",
+    "bogie_yaw_mrad_mean",
+    "bowl_slip_share",
 ];
 
 fn kind_name(k: SegmentKind) -> &'static str {
@@ -238,6 +261,7 @@ pub fn sections(trace: &LapTrace, track: &Track, wheelset_x_m: &[f64]) -> Vec<Se
             let (mut n, mut sum, mut max, mut mass) = (0usize, 0.0, f64::NAN, 0.0);
             let (mut y, mut yaw) = (0.0, 0.0);
             let (mut slid, mut with_link) = ([0usize; 2], [0usize; 2]);
+            let (mut bogie_yaw, mut bowl_slid, mut with_bowl) = (0.0, 0usize, 0usize);
             let states = !trace.y_rel_m.is_empty();
             for (i, (s, _)) in w
                 .iter()
@@ -248,6 +272,12 @@ pub fn sections(trace: &LapTrace, track: &Track, wheelset_x_m: &[f64]) -> Vec<Se
                 if states {
                     y += trace.y_rel_m[k / 2][i];
                     yaw += trace.yaw_rad[k / 2][i];
+                    let r = trace.bowl_ratio[k / 2][i];
+                    if r.is_finite() {
+                        with_bowl += 1;
+                        bowl_slid += usize::from(r >= LENOIR_SLIDING_RATIO);
+                        bogie_yaw += trace.bogie_yaw_rad[k / 2][i];
+                    }
                     for (d, r) in trace.lenoir_ratio[k][i].iter().enumerate() {
                         if r.is_finite() {
                             with_link[d] += 1;
@@ -279,6 +309,8 @@ pub fn sections(trace: &LapTrace, track: &Track, wheelset_x_m: &[f64]) -> Vec<Se
                 y_mm_mean: mean_of(y * 1e3, if states { n } else { 0 }),
                 angle_of_attack_mrad_mean: mean_of(yaw * 1e3, if states { n } else { 0 }),
                 lenoir_slip_share: std::array::from_fn(|d| mean_of(slid[d] as f64, with_link[d])),
+                bogie_yaw_mrad_mean: mean_of(bogie_yaw * 1e3, with_bowl),
+                bowl_slip_share: mean_of(bowl_slid as f64, with_bowl),
             });
         }
     }
@@ -338,6 +370,8 @@ pub fn section_fields(rows: &[SectionRow]) -> Vec<Vec<String>> {
                 f(r.angle_of_attack_mrad_mean),
                 f(r.lenoir_slip_share[0]),
                 f(r.lenoir_slip_share[1]),
+                f(r.bogie_yaw_mrad_mean),
+                f(r.bowl_slip_share),
             ]
         })
         .collect()
@@ -398,7 +432,8 @@ mod tests {
     }
 
     /// The wheelset's state averages over the segment's own samples: on the curve (s in
-    /// [150, 350) m) the wheelset sits 4 mm out at 3 mrad, elsewhere at 1 mm and 0; the left
+    /// [150, 350) m) the wheelset sits 4 mm out at 3 mrad, its bogie yawed 1 mrad against the
+    /// body with the bowl sliding, elsewhere at 1 mm and 0 with the bowl at half its bound; the left
     /// axlebox's lateral friction is at its bound (ratio 1) on the curve's first half only and
     /// its longitudinal one at 0.98 (the stick-slip ramp, below the 0.99 of sliding), so the
     /// shares are exact fractions of whole samples. The right wheel has no link (zero bound):
@@ -436,6 +471,18 @@ mod tests {
                 .collect(),
             vec![[f64::NAN; 2]; t.s_m.len()],
         ];
+        t.bogie_yaw_rad = vec![
+            on_curve
+                .iter()
+                .map(|&c| if c { 1e-3 } else { 0.0 })
+                .collect(),
+        ];
+        t.bowl_ratio = vec![
+            on_curve
+                .iter()
+                .map(|&c| if c { 1.0 } else { 0.5 })
+                .collect(),
+        ];
         let rows = sections(&t, &track, &[0.0]);
         let row = |seg: usize, wheel: &str| {
             rows.iter()
@@ -446,6 +493,9 @@ mod tests {
         assert!((curve.y_mm_mean - 4.0).abs() < 1e-12, "{curve:?}");
         assert!((curve.angle_of_attack_mrad_mean - 3.0).abs() < 1e-12);
         assert_eq!(curve.lenoir_slip_share, [0.0, 0.5]);
+        assert!((curve.bogie_yaw_mrad_mean - 1.0).abs() < 1e-12);
+        assert_eq!(curve.bowl_slip_share, 1.0);
+        assert_eq!(row(1, "1L").bowl_slip_share, 0.0);
         let straight = row(1, "1L");
         assert!((straight.y_mm_mean - 1.0).abs() < 1e-12);
         assert_eq!(straight.angle_of_attack_mrad_mean, 0.0);

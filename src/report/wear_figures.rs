@@ -92,9 +92,10 @@ pub fn t_gamma(dir: &Path, trace: &LapTrace, title: &str) -> Result<(), FigureEr
 }
 
 /// `wheelset{n}.png/.svg`: where wheelset n's wear comes from along the lap — its lateral
-/// displacement relative to the rails and its angle of attack, both wheels' Tγ, their axlebox
-/// Lenoir friction |F|/B in y (1 = sliding; without links the panel is left out), curvature
-/// beneath. Nothing without a time-history trace.
+/// displacement relative to the rails, its angle of attack and its bogie's yaw against the
+/// carbody, both wheels' Tγ, their axlebox Lenoir friction |F|/B in y and the bogie's
+/// centre-bowl yaw friction (1 = sliding; without friction elements the panel is left out),
+/// curvature beneath. Nothing without a time-history trace.
 pub fn wheelset_states(
     dir: &Path,
     trace: &LapTrace,
@@ -109,10 +110,18 @@ pub fn wheelset_states(
     };
     let y = Panel::new("vehicle position s (m)", "lateral y (mm)")
         .with(Series::line("y", along(&trace.y_rel_m[w], 1e3)));
-    let yaw = Panel::new("vehicle position s (m)", "angle of attack (mrad)")
-        .with(Series::line("ψ", along(&trace.yaw_rad[w], 1e3)).colored(1));
+    let mut yaw = Panel::new("vehicle position s (m)", "yaw (mrad)")
+        .with(Series::line("wheelset to track", along(&trace.yaw_rad[w], 1e3)).colored(1));
+    let bogie = trace
+        .bogie_yaw_rad
+        .get(w)
+        .filter(|v| v.iter().any(|x| x.is_finite()));
+    if let Some(b) = bogie {
+        yaw.series
+            .push(Series::line("bogie to carbody", along(b, 1e3)).colored(2));
+    }
     let mut tg = Panel::new("vehicle position s (m)", "Tγ (N)");
-    let mut lenoir = Panel::new("vehicle position s (m)", "Lenoir |F|/B, y");
+    let mut lenoir = Panel::new("vehicle position s (m)", "friction |F|/B");
     for side in 0..2 {
         let k = 2 * w + side;
         let label = wheel_label(w, side);
@@ -127,6 +136,15 @@ pub fn wheelset_states(
                     .push(Series::line(&label, along(&r, 1.0)).colored(side));
             }
         }
+    }
+    if let Some(r) = trace
+        .bowl_ratio
+        .get(w)
+        .filter(|v| v.iter().any(|x| x.is_finite()))
+    {
+        lenoir
+            .series
+            .push(Series::line("centre bowl, yaw", along(r, 1.0)).colored(2));
     }
     let mut fig = Figure::new(title, y).stacked(yaw).stacked(tg);
     if !lenoir.series.is_empty() {

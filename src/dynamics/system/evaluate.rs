@@ -312,7 +312,24 @@ impl System<'_> {
                                 self.axleboxes[w][side].map_or([0.0; 3], |ie| friction[ie][k])
                             })
                         };
+                        let (bogie_yaw_rel_rad, bowl_friction_ratio) = match self.bowls[w] {
+                            Some([ie, bogie, car]) => {
+                                let dx = m.bodies[bogie].x_m - m.bodies[car].x_m;
+                                let k =
+                                    0.5 * (tp[bogie].curvature_1_per_m + tp[car].curvature_1_per_m);
+                                let f = friction[ie];
+                                let ratio = if f[2][0] > 0.0 {
+                                    f[0][0].abs() / f[2][0]
+                                } else {
+                                    f64::NAN
+                                };
+                                (pose[bogie][4] - pose[car][4] + k * dx, ratio)
+                            }
+                            None => (f64::NAN, f64::NAN),
+                        };
                         rec.push(WheelsetState {
+                            bogie_yaw_rel_rad,
+                            bowl_friction_ratio,
                             axlebox_friction_n: pick(0),
                             axlebox_friction_elastic_n: pick(1),
                             axlebox_friction_bound_n: pick(2),
