@@ -49,6 +49,7 @@ fn evolution(end_km: f64, rate: f64) -> Vec<EvolutionRow> {
                 wheels: vec![[wheel(x), wheel(0.9 * x)], [wheel(0.8 * x), wheel(0.7 * x)]],
                 conicity_3mm: vec![(i > 0).then_some(0.05 + 0.02 * x), Some(0.05)],
                 dynamics_fallback: None,
+                wear_rate_change: None,
             }
         })
         .collect()

@@ -165,6 +165,21 @@ fn print_finished(out: &std::path::Path) -> anyhow::Result<()> {
         pct(t.profile_update_s),
         pct(t.tables_s)
     );
+    let mut changes: Vec<f64> = st
+        .evolution
+        .iter()
+        .filter_map(|r| r.wear_rate_change)
+        .collect();
+    changes.sort_by(f64::total_cmp);
+    if let Some(&median) = changes
+        .get(changes.len() / 2)
+        .filter(|&&m| m > wheelwear::longterm::results::COARSE_STEP_CHANGE)
+    {
+        println!(
+            "note: an update's per-lap wear differs from the one before by {median:.2} (median, 0 = same, 2 = disjoint): \
+             the update step outruns the wear-dynamics feedback; halve --max-depth-step-mm and compare"
+        );
+    }
     if let Some((wheel, what)) = st.stopped_at_limit() {
         println!(
             "ended at a reprofiling limit: wheel {wheel} {what} at {:.1} km                      (--past-limits goes on)",

@@ -248,6 +248,7 @@ mod tests {
             ],
             conicity_3mm: vec![None],
             dynamics_fallback: None,
+            wear_rate_change: None,
         };
         MemberResult {
             draws: MemberDraws::default(),

@@ -95,6 +95,7 @@ mod tests {
             ]],
             conicity_3mm: vec![None],
             dynamics_fallback: None,
+            wear_rate_change: None,
         }
     }
 
@@ -147,6 +148,7 @@ mod tests {
             wall_s: 0.0,
             dynamics_level: 0,
             stage_s: Default::default(),
+            last_wear_per_lap_m: None,
         };
         assert!(!st.finished());
         st.evolution.push(row(40.0, 36.5, 30.0, 9.0));

@@ -153,6 +153,7 @@ fn follower_state(
         wall_s: 0.0,
         dynamics_level: level,
         stage_s: StageSeconds::default(),
+        last_wear_per_lap_m: None,
         ..leader.clone()
     }
 }

@@ -37,6 +37,11 @@ fn stem(kind: &str, w: usize, side: usize) -> String {
     }
 }
 
+/// A closed-loop update whose per-lap wear differs from the previous update's by more than this
+/// ([`super::state::wear_rate_change`]) extrapolated a wear rate that did not hold: counted in
+/// the summary's `wear_rate_change.updates_over_0_5`.
+pub const COARSE_STEP_CHANGE: f64 = 0.5;
+
 /// `evolution.csv` column names for `n` wheelsets.
 pub fn evolution_header(n: usize) -> Vec<String> {
     let mut h = vec![
@@ -60,6 +65,7 @@ pub fn evolution_header(n: usize) -> Vec<String> {
         }
         h.push(format!("ws{}_conicity_3mm", w + 1));
     }
+    h.push("wear_rate_change".into());
     h
 }
 
@@ -164,6 +170,7 @@ pub fn write_results_as(
             }
             v.push(r.conicity_3mm[w].unwrap_or(f64::NAN));
         }
+        v.push(r.wear_rate_change.unwrap_or(f64::NAN));
         v
     });
     write_csv(&dir.join("evolution.csv"), &hdr, rows).map_err(io)?;
@@ -288,6 +295,24 @@ pub fn write_results_as(
         .collect();
     if let (Some(m), false) = (summary.as_object_mut(), fallbacks.is_empty()) {
         m.insert("dynamics_fallbacks".into(), Value::Array(fallbacks));
+    }
+    // How much each update's per-lap wear differed from the one before (closed loop).
+    let mut changes: Vec<f64> = st
+        .evolution
+        .iter()
+        .filter_map(|r| r.wear_rate_change)
+        .collect();
+    if let (Some(m), false) = (summary.as_object_mut(), changes.is_empty()) {
+        changes.sort_by(f64::total_cmp);
+        m.insert(
+            "wear_rate_change".into(),
+            json!({
+                "median": changes[changes.len() / 2],
+                "max": changes[changes.len() - 1],
+                "updates_over_0_5": changes.iter().filter(|&&c| c > COARSE_STEP_CHANGE).count(),
+                "updates": changes.len(),
+            }),
+        );
     }
     if let (Some(m), Value::Object(e)) = (summary.as_object_mut(), extra) {
         m.extend(e);

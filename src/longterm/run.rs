@@ -96,6 +96,7 @@ impl WearRun {
             wall_s: 0.0,
             dynamics_level: 0,
             stage_s: Default::default(),
+            last_wear_per_lap_m: None,
         };
         Self::resume(sc, state)
     }
@@ -422,9 +423,24 @@ impl WearRun {
             steps.push(st);
         }
         self.state.stage_s.profile_update_s += update.elapsed().as_secs_f64();
+        let per_lap: Vec<[Vec<f64>; 2]> = accs
+            .iter()
+            .map(|p| [p[0].depth_m().to_vec(), p[1].depth_m().to_vec()])
+            .collect();
+        let ds: Vec<[&[f64]; 2]> = accs
+            .iter()
+            .map(|p| [p[0].cell_length_m(), p[1].cell_length_m()])
+            .collect();
+        let change = self
+            .state
+            .last_wear_per_lap_m
+            .as_ref()
+            .and_then(|before| super::state::wear_rate_change(&per_lap, before, &ds));
         self.finish_update(new, m, &steps, start)?;
+        self.state.last_wear_per_lap_m = Some(per_lap);
         let row = self.state.evolution.last_mut().expect("just pushed");
         row.dynamics_fallback = retry;
+        row.wear_rate_change = change;
         Ok(row)
     }
 
@@ -536,6 +552,7 @@ impl WearRun {
             wheels,
             conicity_3mm: conicity,
             dynamics_fallback: None,
+            wear_rate_change: None,
         })
     }
 }

@@ -87,6 +87,40 @@ pub struct EvolutionRow {
     /// one, and why); absent from checkpoints of laps run the default way.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dynamics_fallback: Option<String>,
+    /// Closed loop: how much the per-lap wear this update applied differs from the previous
+    /// update's, [`wear_rate_change`] over every wheel (0 same, 2 disjoint; None for the first
+    /// update and the statistical methods). Large values say the update step outruns the
+    /// wear–dynamics feedback: the wear rate the next lap finds is not the one extrapolated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wear_rate_change: Option<f64>,
+}
+
+/// Relative L1 change between two updates' per-lap depth distributions, per wheel on the same
+/// grid: `Σ_k |a_k − b_k| ds_k / (½ Σ_k (|a_k| + |b_k|) ds_k)` summed over all wheels' nodes —
+/// 0 for the same wear, 2/3 when it doubles or halves, 2 for disjoint bands. None when the
+/// grids differ (node counts) or nothing wore.
+pub fn wear_rate_change(
+    now: &[[Vec<f64>; 2]],
+    before: &[[Vec<f64>; 2]],
+    ds: &[[&[f64]; 2]],
+) -> Option<f64> {
+    if now.len() != before.len() || now.len() != ds.len() {
+        return None;
+    }
+    let (mut diff, mut size) = (0.0, 0.0);
+    for ((a, b), d) in now.iter().zip(before).zip(ds) {
+        for side in 0..2 {
+            let (a, b, d) = (&a[side], &b[side], d[side]);
+            if a.len() != b.len() || a.len() != d.len() {
+                return None;
+            }
+            for ((x, y), s) in a.iter().zip(b).zip(d) {
+                diff += (x - y).abs() * s;
+                size += 0.5 * (x.abs() + y.abs()) * s;
+            }
+        }
+    }
+    (size > 0.0).then(|| diff / size)
 }
 
 /// Everything needed to continue a run.
@@ -119,6 +153,10 @@ pub struct RunState {
     /// Wall time by stage of the loop (s), summed over resumed sessions (older checkpoints: 0).
     #[serde(default)]
     pub stage_s: StageSeconds,
+    /// Closed loop: the per-lap normal depth (m) per wheelset and wheel on the grid of the last
+    /// applied update, for that update's successor's [`EvolutionRow::wear_rate_change`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_wear_per_lap_m: Option<Vec<[Vec<f64>; 2]>>,
 }
 
 /// Where a wear run's wall time goes, stage by stage of [`super::WearRun::step`] (s).
@@ -209,6 +247,35 @@ impl RunState {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The change metric's closed forms: the same wear 0; twice (or half) the wear
+    /// |2 − 1| / ½(2 + 1) = 2/3; two disjoint bands of equal size 2; the cell lengths weight the
+    /// nodes (a node twice as long counts twice); different grids or no wear give None.
+    #[test]
+    fn wear_rate_change_has_its_closed_forms() {
+        let w = |a: &[f64], b: &[f64]| vec![[a.to_vec(), b.to_vec()]];
+        let ds = [1.0, 1.0, 2.0];
+        let d: Vec<[&[f64]; 2]> = vec![[&ds, &ds]];
+        let a = w(&[1.0, 2.0, 0.0], &[0.0, 0.0, 3.0]);
+        assert_eq!(wear_rate_change(&a, &a, &d), Some(0.0));
+        let twice = w(&[2.0, 4.0, 0.0], &[0.0, 0.0, 6.0]);
+        let c = wear_rate_change(&twice, &a, &d).unwrap();
+        assert!((c - 2.0 / 3.0).abs() < 1e-15, "{c}");
+        let half = w(&[0.5, 1.0, 0.0], &[0.0, 0.0, 1.5]);
+        assert!((wear_rate_change(&half, &a, &d).unwrap() - 2.0 / 3.0).abs() < 1e-15);
+        let x = w(&[1.0, 0.0, 0.0], &[0.0, 0.0, 0.0]);
+        let y = w(&[0.0, 1.0, 0.0], &[0.0, 0.0, 0.0]);
+        assert_eq!(wear_rate_change(&x, &y, &d), Some(2.0));
+        // Weighting: a change on the long node counts double.
+        let z = w(&[1.0, 2.0, 0.0], &[0.0, 0.0, 4.0]);
+        let c = wear_rate_change(&z, &a, &d).unwrap();
+        let expect = (1.0 * 2.0) / (0.5 * (1.0 + 1.0 + 2.0 + 2.0 + (4.0 + 3.0) * 2.0));
+        assert!((c - expect).abs() < 1e-15, "{c} vs {expect}");
+        let short = w(&[1.0, 2.0], &[0.0, 0.0]);
+        assert_eq!(wear_rate_change(&short, &a, &d), None);
+        let zero = w(&[0.0; 3], &[0.0; 3]);
+        assert_eq!(wear_rate_change(&zero, &zero, &d), None);
+    }
 
     /// Floats with 17 significant digits survive the JSON round trip bit for bit (what makes a
     /// resumed run identical); a value like 0.1 + 0.2 needs all 17 digits.
