@@ -130,16 +130,12 @@ pub struct WheelsetSample {
     /// Current Lenoir bound μ_L × vertical spring force, same layout (N).
     #[serde(default)]
     pub lenoir_bound_n: [[f64; 3]; 2],
-    /// Yaw of the wheelset's bogie relative to the carbody (rad; NaN without a centre bowl).
-    #[serde(default = "nan")]
-    pub bogie_yaw_rel_rad: f64,
-    /// The bogie's centre-bowl yaw friction |M|/B (NaN without a bowl; 1 slides).
-    #[serde(default = "nan")]
-    pub bowl_friction_ratio: f64,
-}
-
-fn nan() -> f64 {
-    f64::NAN
+    /// Yaw of the wheelset's bogie relative to the carbody (rad; None without a centre bowl).
+    #[serde(default)]
+    pub bogie_yaw_rel_rad: Option<f64>,
+    /// The bogie's centre-bowl yaw friction |M|/B (None without a bowl; 1 slides).
+    #[serde(default)]
+    pub bowl_friction_ratio: Option<f64>,
 }
 
 /// One sample of the history.
@@ -172,8 +168,14 @@ pub fn sample_from(t_s: f64, s_m: f64, curvature: f64, detail: &[WheelsetState])
             lenoir_n: d.axlebox_friction_n,
             lenoir_elastic_n: d.axlebox_friction_elastic_n,
             lenoir_bound_n: d.axlebox_friction_bound_n,
-            bogie_yaw_rel_rad: d.bogie_yaw_rel_rad,
-            bowl_friction_ratio: d.bowl_friction_ratio,
+            bogie_yaw_rel_rad: d
+                .bogie_yaw_rel_rad
+                .is_finite()
+                .then_some(d.bogie_yaw_rel_rad),
+            bowl_friction_ratio: d
+                .bowl_friction_ratio
+                .is_finite()
+                .then_some(d.bowl_friction_ratio),
             wheels: std::array::from_fn(|i| {
                 let w = &d.wheels[i];
                 WheelSample {

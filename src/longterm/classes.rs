@@ -207,8 +207,8 @@ mod tests {
                         lenoir_n: [[0.0; 3]; 2],
                         lenoir_elastic_n: [[0.0; 3]; 2],
                         lenoir_bound_n: [[0.0; 3]; 2],
-                        bogie_yaw_rel_rad: f64::NAN,
-                        bowl_friction_ratio: f64::NAN,
+                        bogie_yaw_rel_rad: None,
+                        bowl_friction_ratio: None,
                     }],
                 })
                 .collect(),

@@ -193,8 +193,8 @@ pub fn curving(
             acc.n += 1;
             acc.psi += sg * ws.yaw_rad;
             acc.y += sg * ws.y_m;
-            if ws.bogie_yaw_rel_rad.is_finite() {
-                acc.bogie -= sg * ws.bogie_yaw_rel_rad;
+            if let Some(b) = ws.bogie_yaw_rel_rad {
+                acc.bogie -= sg * b;
                 acc.nb += 1;
             }
             for (side, wh) in ws.wheels.iter().enumerate() {
@@ -349,8 +349,8 @@ mod tests {
             lenoir_n: [[0.0; 3]; 2],
             lenoir_elastic_n: [[0.0; 3]; 2],
             lenoir_bound_n: [[0.0; 3]; 2],
-            bogie_yaw_rel_rad: f64::NAN,
-            bowl_friction_ratio: f64::NAN,
+            bogie_yaw_rel_rad: None,
+            bowl_friction_ratio: None,
         }
     }
 

@@ -58,13 +58,13 @@ pub struct LapTrace {
     /// `yaw_rad[w][k]`: yaw of wheelset w relative to the track (rad), with `y_rel_m`.
     pub yaw_rad: Vec<Vec<f64>>,
     /// `lenoir_ratio[2·w + side][k]`: the wheel's axlebox Lenoir friction |F|/B in x and y
-    /// (NaN where the bound is zero: no Lenoir link), with `y_rel_m`.
-    pub lenoir_ratio: Vec<Vec<[f64; 2]>>,
-    /// `bogie_yaw_rad[w][k]`: yaw of wheelset w's bogie relative to the carbody (rad; NaN
+    /// (None where the bound is zero: no Lenoir link), with `y_rel_m`.
+    pub lenoir_ratio: Vec<Vec<[Option<f64>; 2]>>,
+    /// `bogie_yaw_rad[w][k]`: yaw of wheelset w's bogie relative to the carbody (rad; None
     /// without a centre bowl), with `y_rel_m`.
-    pub bogie_yaw_rad: Vec<Vec<f64>>,
-    /// `bowl_ratio[w][k]`: that bogie's centre-bowl yaw friction |M|/B (NaN without a bowl).
-    pub bowl_ratio: Vec<Vec<f64>>,
+    pub bogie_yaw_rad: Vec<Vec<Option<f64>>>,
+    /// `bowl_ratio[w][k]`: that bogie's centre-bowl yaw friction |M|/B (None without a bowl).
+    pub bowl_ratio: Vec<Vec<Option<f64>>>,
     /// Class methods: `classes[w][c][side]`, what class c of wheelset w did over the lap (its
     /// Tγ and its whole mass); empty for the other methods.
     pub classes: Vec<Vec<[SampleWear; 2]>>,
@@ -104,10 +104,10 @@ impl LapTrace {
         t.yaw_rad = (0..n_wheels / 2)
             .map(|w| h.samples.iter().map(|s| s.wheelsets[w].yaw_rad).collect())
             .collect();
-        let per_wheelset = |f: &dyn Fn(&crate::dynamics::WheelsetSample) -> f64| {
+        let per_wheelset = |f: &dyn Fn(&crate::dynamics::WheelsetSample) -> Option<f64>| {
             (0..n_wheels / 2)
                 .map(|w| h.samples.iter().map(|s| f(&s.wheelsets[w])).collect())
-                .collect::<Vec<Vec<f64>>>()
+                .collect::<Vec<Vec<Option<f64>>>>()
         };
         t.bogie_yaw_rad = per_wheelset(&|ws| ws.bogie_yaw_rel_rad);
         t.bowl_ratio = per_wheelset(&|ws| ws.bowl_friction_ratio);
@@ -118,13 +118,7 @@ impl LapTrace {
                     .map(|s| {
                         let ws = &s.wheelsets[k / 2];
                         let (f, b) = (ws.lenoir_n[k % 2], ws.lenoir_bound_n[k % 2]);
-                        std::array::from_fn(|d| {
-                            if b[d] > 0.0 {
-                                f[d].abs() / b[d]
-                            } else {
-                                f64::NAN
-                            }
-                        })
+                        std::array::from_fn(|d| (b[d] > 0.0).then(|| f[d].abs() / b[d]))
                     })
                     .collect()
             })
@@ -272,14 +266,15 @@ pub fn sections(trace: &LapTrace, track: &Track, wheelset_x_m: &[f64]) -> Vec<Se
                 if states {
                     y += trace.y_rel_m[k / 2][i];
                     yaw += trace.yaw_rad[k / 2][i];
-                    let r = trace.bowl_ratio[k / 2][i];
-                    if r.is_finite() {
+                    if let (Some(r), Some(b)) =
+                        (trace.bowl_ratio[k / 2][i], trace.bogie_yaw_rad[k / 2][i])
+                    {
                         with_bowl += 1;
                         bowl_slid += usize::from(r >= LENOIR_SLIDING_RATIO);
-                        bogie_yaw += trace.bogie_yaw_rad[k / 2][i];
+                        bogie_yaw += b;
                     }
                     for (d, r) in trace.lenoir_ratio[k][i].iter().enumerate() {
-                        if r.is_finite() {
+                        if let Some(r) = r {
                             with_link[d] += 1;
                             slid[d] += usize::from(*r >= LENOIR_SLIDING_RATIO);
                         }
@@ -460,27 +455,27 @@ mod tests {
                 .iter()
                 .map(|&s| {
                     [
-                        0.98,
-                        if (150.0..250.0).contains(&s) {
+                        Some(0.98),
+                        Some(if (150.0..250.0).contains(&s) {
                             1.0
                         } else {
                             0.3
-                        },
+                        }),
                     ]
                 })
                 .collect(),
-            vec![[f64::NAN; 2]; t.s_m.len()],
+            vec![[None; 2]; t.s_m.len()],
         ];
         t.bogie_yaw_rad = vec![
             on_curve
                 .iter()
-                .map(|&c| if c { 1e-3 } else { 0.0 })
+                .map(|&c| Some(if c { 1e-3 } else { 0.0 }))
                 .collect(),
         ];
         t.bowl_ratio = vec![
             on_curve
                 .iter()
-                .map(|&c| if c { 1.0 } else { 0.5 })
+                .map(|&c| Some(if c { 1.0 } else { 0.5 }))
                 .collect(),
         ];
         let rows = sections(&t, &track, &[0.0]);

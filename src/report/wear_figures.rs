@@ -112,13 +112,21 @@ pub fn wheelset_states(
         .with(Series::line("y", along(&trace.y_rel_m[w], 1e3)));
     let mut yaw = Panel::new("vehicle position s (m)", "yaw (mrad)")
         .with(Series::line("wheelset to track", along(&trace.yaw_rad[w], 1e3)).colored(1));
-    let bogie = trace
-        .bogie_yaw_rad
-        .get(w)
-        .filter(|v| v.iter().any(|x| x.is_finite()));
-    if let Some(b) = bogie {
-        yaw.series
-            .push(Series::line("bogie to carbody", along(b, 1e3)).colored(2));
+    // Samples without the quantity (None) are left out of its line.
+    let known = |v: &[Option<f64>], k: f64| -> Vec<(f64, f64)> {
+        trace
+            .s_m
+            .iter()
+            .zip(v)
+            .filter_map(|(s, x)| x.map(|x| (*s, x * k)))
+            .collect()
+    };
+    if let Some(b) = trace.bogie_yaw_rad.get(w) {
+        let pts = known(b, 1e3);
+        if !pts.is_empty() {
+            yaw.series
+                .push(Series::line("bogie to carbody", pts).colored(2));
+        }
     }
     let mut tg = Panel::new("vehicle position s (m)", "Tγ (N)");
     let mut lenoir = Panel::new("vehicle position s (m)", "friction |F|/B");
@@ -129,22 +137,20 @@ pub fn wheelset_states(
         tg.series
             .push(Series::line(&label, along(&t, 1.0)).colored(side));
         if let Some(r) = trace.lenoir_ratio.get(k) {
-            let r: Vec<f64> = r.iter().map(|d| d[1]).collect();
-            if r.iter().any(|v| v.is_finite()) {
-                lenoir
-                    .series
-                    .push(Series::line(&label, along(&r, 1.0)).colored(side));
+            let r: Vec<Option<f64>> = r.iter().map(|d| d[1]).collect();
+            let pts = known(&r, 1.0);
+            if !pts.is_empty() {
+                lenoir.series.push(Series::line(&label, pts).colored(side));
             }
         }
     }
-    if let Some(r) = trace
-        .bowl_ratio
-        .get(w)
-        .filter(|v| v.iter().any(|x| x.is_finite()))
-    {
-        lenoir
-            .series
-            .push(Series::line("centre bowl, yaw", along(r, 1.0)).colored(2));
+    if let Some(r) = trace.bowl_ratio.get(w) {
+        let pts = known(r, 1.0);
+        if !pts.is_empty() {
+            lenoir
+                .series
+                .push(Series::line("centre bowl, yaw", pts).colored(2));
+        }
     }
     let mut fig = Figure::new(title, y).stacked(yaw).stacked(tg);
     if !lenoir.series.is_empty() {
