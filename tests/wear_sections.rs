@@ -30,6 +30,7 @@ fn run(args: &[&str], out: &Path) -> serde_json::Value {
 /// (segment, kind, wheel, mass_mg_per_lap, share_of_wear) of every row.
 fn rows(out: &Path) -> Vec<(usize, String, String, f64, f64)> {
     let mut r = csv::Reader::from_path(out.join("sections.csv")).unwrap();
+    // The contract's nine columns first, the wheelset and suspension states after them.
     assert_eq!(
         r.headers().unwrap().iter().collect::<Vec<_>>(),
         [
@@ -41,7 +42,13 @@ fn rows(out: &Path) -> Vec<(usize, String, String, f64, f64)> {
             "t_gamma_mean_n",
             "t_gamma_max_n",
             "mass_mg_per_lap",
-            "share_of_wear"
+            "share_of_wear",
+            "y_mm_mean",
+            "angle_of_attack_mrad_mean",
+            "lenoir_x_slip_share",
+            "lenoir_y_slip_share",
+            "bogie_yaw_mrad_mean",
+            "bowl_slip_share"
         ]
     );
     r.records()

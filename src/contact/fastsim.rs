@@ -96,6 +96,9 @@ pub struct FastsimWorkspace {
     unit_y: Vec<f64>,
     unit_dx: Vec<f64>,
     unit_p: Vec<f64>,
+    /// Whether a patch's grid is the unit grid stretched ([`Self::stretched`]) or computed on
+    /// the ellipse itself ([`Self::new`]); the two agree to rounding.
+    stretched: bool,
     a_m: f64,
     b_m: f64,
     /// Bit patterns of (a, b, p0, N) of the patch whose grid and normalised pressure the
@@ -105,6 +108,18 @@ pub struct FastsimWorkspace {
 }
 
 impl FastsimWorkspace {
+    /// As [`Self::new`], but each patch's grid is the unit circle's grid (computed here, once)
+    /// stretched to the ellipse: no square root per element, the same grid to rounding (last
+    /// bits). For the wear stage, which solves a new patch on every sample. The dynamics keep
+    /// [`Self::new`]: their creep-table nodes (cached on disk, spot-checked bit for bit) and the
+    /// chaotic worn-profile regressions of issue 19 (`tests/longterm_worn_lift.rs` flips on a
+    /// last-bit change of these nodes) stay as they were.
+    pub fn stretched(nx: usize, ny: usize) -> Result<Self, ContactError> {
+        let mut ws = Self::new(nx, ny)?;
+        ws.stretched = true;
+        Ok(ws)
+    }
+
     /// Workspace for `nx` cells along the rolling direction × `ny` lateral strips (1..=MAX_GRID).
     pub fn new(nx: usize, ny: usize) -> Result<Self, ContactError> {
         if nx == 0 || ny == 0 || nx > MAX_GRID || ny > MAX_GRID {
@@ -124,6 +139,7 @@ impl FastsimWorkspace {
             unit_y,
             unit_dx,
             unit_p,
+            stretched: false,
             x_m: vec![0.0; n],
             y_m: vec![0.0; n],
             dx_m: vec![0.0; ny],
@@ -495,9 +511,13 @@ fn unit_grid(nx: usize, ny: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
 }
 
 /// The grid of `patch` (cell centres, strip lengths, areas) and the elliptic pressure at the
-/// cell centres normalised so that Σ p·A = N (module doc), into the workspace: the unit grid
-/// stretched to the ellipse (x = a·x̂, y = b·ŷ, dx = a·dx̂, p = N/(a·b)·p̂).
+/// cell centres normalised so that Σ p·A = N (module doc), into the workspace: for a
+/// [`FastsimWorkspace::stretched`] one the unit grid stretched to the ellipse (x = a·x̂,
+/// y = b·ŷ, dx = a·dx̂, p = N/(a·b)·p̂), else computed on the ellipse.
 fn patch_grid(patch: &HertzPatch, ws: &mut FastsimWorkspace, dy: f64) {
+    if !ws.stretched {
+        return patch_grid_on_ellipse(patch, ws, dy);
+    }
     let (a, b) = (patch.a_m, patch.b_m);
     let nx = ws.nx;
     let p_scale = patch.normal_load_n / (a * b);
@@ -522,6 +542,42 @@ fn patch_grid(patch: &HertzPatch, ws: &mut FastsimWorkspace, dy: f64) {
             *p = p_scale * up;
         }
     }
+}
+
+/// The grid of `patch` computed on the ellipse itself (cell centres, strip lengths, areas, the
+/// elliptic pressure at the centres normalised so that Σ p·A = N): [`FastsimWorkspace::new`].
+fn patch_grid_on_ellipse(patch: &HertzPatch, ws: &mut FastsimWorkspace, dy: f64) {
+    let (a, b) = (patch.a_m, patch.b_m);
+    let (nx, ny) = (ws.nx, ws.ny);
+    let (inv_a2, inv_b2) = (1.0 / (a * a), 1.0 / (b * b));
+    let mut load = 0.0;
+    for j in 0..ny {
+        let y = -b + (j as f64 + 0.5) * dy;
+        let aj = a * (1.0 - y * y * inv_b2).max(0.0).sqrt();
+        let dx = 2.0 * aj / nx as f64;
+        ws.dx_m[j] = dx;
+        let row = j * nx..(j + 1) * nx;
+        let (xs, ps) = (&mut ws.x_m[row.clone()], &mut ws.pressure_pa[row.clone()]);
+        let (ys, areas) = (&mut ws.y_m[row.clone()], &mut ws.area_m2[row]);
+        let mut strip_load = 0.0;
+        for i in 0..nx {
+            let x = aj - (i as f64 + 0.5) * dx;
+            let q = 1.0 - x * x * inv_a2 - y * y * inv_b2;
+            let p = patch.p0_pa * q.max(0.0).sqrt();
+            xs[i] = x;
+            ys[i] = y;
+            areas[i] = dx * dy;
+            ps[i] = p;
+            strip_load += p;
+        }
+        load += strip_load * dx * dy;
+    }
+    let scale = if load > 0.0 {
+        patch.normal_load_n / load
+    } else {
+        0.0
+    };
+    ws.pressure_pa.iter_mut().for_each(|p| *p *= scale);
 }
 
 #[cfg(test)]

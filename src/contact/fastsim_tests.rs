@@ -307,3 +307,41 @@ fn reused_workspace_gives_a_fresh_workspaces_results_bit_for_bit() {
         }
     }
 }
+
+/// The stretched unit grid (the wear stage's workspace) is the ellipse's own grid to rounding:
+/// the same cell centres, areas and pressures, and so the same forces, slips and friction work,
+/// to 1e-12 relative, on an elongated and a wide patch with combined creepage and spin.
+#[test]
+fn stretched_grid_is_the_ellipses_grid_to_rounding() {
+    let mat = Material::default();
+    let tread = tread_patch();
+    let curv = PrincipalCurvatures::from_geometry(0.48, 1.2, -0.02, 0.013).unwrap();
+    let flange = hertz_patch(3e4, &curv, &mat).unwrap();
+    let cr = Creepages {
+        xi: 1e-3,
+        eta: -2e-3,
+        phi_per_m: 0.6,
+    };
+    for patch in [tread, flange] {
+        let mut a = FastsimWorkspace::new(20, 20).unwrap();
+        let mut b = FastsimWorkspace::stretched(20, 20).unwrap();
+        let fa = fastsim(&patch, &cr, 0.36, &mat, &mut a).unwrap();
+        let fb = fastsim(&patch, &cr, 0.36, &mat, &mut b).unwrap();
+        let close = |u: f64, v: f64, scale: f64| (u - v).abs() <= 1e-12 * scale;
+        let fmax = fa.fx_n.abs().max(fa.fy_n.abs());
+        assert!(
+            close(fa.fx_n, fb.fx_n, fmax) && close(fa.fy_n, fb.fy_n, fmax),
+            "{fa:?} {fb:?}"
+        );
+        assert!(close(
+            a.friction_work_n(),
+            b.friction_work_n(),
+            a.friction_work_n()
+        ));
+        for e in 0..a.len() {
+            assert!(close(a.x_m()[e], b.x_m()[e], patch.a_m));
+            assert!(close(a.area_m2()[e], b.area_m2()[e], a.area_m2()[e]));
+            assert!(close(a.pressure_pa()[e], b.pressure_pa()[e], patch.p0_pa));
+        }
+    }
+}

@@ -98,7 +98,7 @@ impl PointWear {
         mu: f64,
     ) -> Result<Self, String> {
         Ok(Self {
-            ws: FastsimWorkspace::new(grid[0], grid[1]).map_err(|e| e.to_string())?,
+            ws: FastsimWorkspace::stretched(grid[0], grid[1]).map_err(|e| e.to_string())?,
             law,
             material,
             mu,
