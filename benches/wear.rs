@@ -44,14 +44,17 @@ fn benches(c: &mut Criterion) {
     });
     // The wear stage as the closed loop runs it: every sample brings a new patch (its grid is
     // rebuilt), FASTSIM solves it and its wear is deposited. Two patches alternate.
+    // The wear stage's workspace stretches the unit grid (`FastsimWorkspace::stretched`).
     let other = hertz_patch(7e4, &curv, &mat).unwrap();
     let mut flip = false;
+    let mut stretched = FastsimWorkspace::stretched(20, 20).unwrap();
     g.bench_function("sample_point_fastsim_and_wear_20x20", |b| {
         b.iter(|| {
             flip = !flip;
             let p = if flip { &patch } else { &other };
-            fastsim(black_box(p), black_box(&creep), 0.36, &mat, &mut ws).unwrap();
-            acc.add_patch(&ws, p, black_box(&place), &law, 1.0).unwrap()
+            fastsim(black_box(p), black_box(&creep), 0.36, &mat, &mut stretched).unwrap();
+            acc.add_patch(&stretched, p, black_box(&place), &law, 1.0)
+                .unwrap()
         })
     });
     fastsim(&patch, &creep, 0.36, &mat, &mut ws).unwrap();
