@@ -49,7 +49,8 @@ fn evolution(end_km: f64, rate: f64) -> Vec<EvolutionRow> {
                 wheels: vec![[wheel(x), wheel(0.9 * x)], [wheel(0.8 * x), wheel(0.7 * x)]],
                 conicity_3mm: vec![(i > 0).then_some(0.05 + 0.02 * x), Some(0.05)],
                 dynamics_fallback: None,
-                wear_rate_change: None,
+                // From the second update on: 0.1, 0.2, 0.3, … (the median is the middle one).
+                wear_rate_change: (i > 1).then(|| 0.1 * (i - 1) as f64),
             }
         })
         .collect()
@@ -167,9 +168,19 @@ fn life_csv_has_a_row_per_member_with_its_life_and_draws() {
     for w in ["1L", "1R", "2L", "2R"] {
         want.extend(["max_depth", "sd", "sh", "qr"].map(|q| format!("{q}_{w}_mm")));
     }
+    want.push("wear_rate_change_median".into());
     assert_eq!(h, want);
     assert_eq!(rows.len(), 5);
     let col = |name: &str| h.iter().position(|x| x == name).unwrap();
+    // Member 0 has 8 updates: changes 0.1 … 0.7 from the second, median (index 3 of 7) 0.4;
+    // the member failed at 30 000 km has 3 updates: 0.1, 0.2 → the upper middle, 0.2.
+    let median = |r: usize| {
+        rows[r][col("wear_rate_change_median")]
+            .parse::<f64>()
+            .unwrap()
+    };
+    assert!((median(0) - 0.4).abs() < 1e-12, "{}", median(0));
+    assert!((median(4) - 0.2).abs() < 1e-12, "{}", median(4));
     let status: Vec<&str> = rows.iter().map(|r| r[col("status")].as_str()).collect();
     assert_eq!(status, ["limit", "limit", "limit", "cap", "failed"]);
     for (k, life) in LIVES.iter().enumerate() {

@@ -153,6 +153,9 @@ pub fn life_table(r: &LifeResults) -> (Vec<String>, Vec<Vec<String>>) {
     for w in &r.wheels {
         h.extend(["max_depth", "sd", "sh", "qr"].map(|q| format!("{q}_{w}_mm")));
     }
+    // The median change of the per-lap wear between updates (`EvolutionRow::wear_rate_change`):
+    // above 0.5 the member's update step outran the wear–dynamics feedback.
+    h.push("wear_rate_change_median".into());
     let rows = r
         .members
         .iter()
@@ -188,6 +191,13 @@ pub fn life_table(r: &LifeResults) -> (Vec<String>, Vec<Vec<String>>) {
                 row.push(cell(x.map(|x| x.max_depth_m * 1e3)));
                 row.extend([x.map(|x| x.sd_mm), x.map(|x| x.sh_mm), x.map(|x| x.qr_mm)].map(cell));
             }
+            let mut changes: Vec<f64> = m
+                .evolution
+                .iter()
+                .filter_map(|e| e.wear_rate_change)
+                .collect();
+            changes.sort_by(f64::total_cmp);
+            row.push(cell(changes.get(changes.len() / 2).copied()));
             row
         })
         .collect();
