@@ -43,6 +43,10 @@ pub struct LifeArgs {
     /// `max_depth_step_mm`): halve it to check the life's convergence in the update step.
     #[arg(long, value_name = "MM", value_parser = super::number::finite)]
     max_depth_step_mm: Option<f64>,
+    /// Shorten the update step while the per-lap wear changes between updates by more than this
+    /// (relative L1, e.g. 0.3; overrides the profile's `max_wear_change`) [default: off].
+    #[arg(long, value_name = "CHANGE", value_parser = super::number::finite)]
+    max_wear_change: Option<f64>,
     /// Output folder [default: reports/out/life/<profile name>].
     #[arg(long)]
     out: Option<PathBuf>,
@@ -173,6 +177,13 @@ pub fn run(a: LifeArgs) -> anyhow::Result<()> {
             "--max-depth-step-mm must be in (0, 10] mm, got {step}"
         );
         profile.max_depth_step_mm = Some(step);
+    }
+    if let Some(c) = a.max_wear_change {
+        anyhow::ensure!(
+            c > 0.0 && c <= 2.0,
+            "--max-wear-change must be in (0, 2], got {c}"
+        );
+        profile.max_wear_change = Some(c);
     }
     let shard = a
         .shard

@@ -33,6 +33,10 @@ pub struct SettingsArgs {
     /// Closed loop: choose m so the largest depth increment stays below this (mm) [default 0.05].
     #[arg(long, value_parser = super::number::finite)]
     pub max_depth_step_mm: Option<f64>,
+    /// Closed loop: shorten the max-depth step while the per-lap wear changes between updates by
+    /// more than this (relative L1, evolution.csv's wear_rate_change; e.g. 0.3) [default: off].
+    #[arg(long, value_parser = super::number::finite)]
+    pub max_wear_change: Option<f64>,
     /// Distance to wear (km) [default: one lap].
     #[arg(long, value_parser = super::number::finite)]
     pub distance_km: Option<f64>,
@@ -109,6 +113,7 @@ impl SettingsArgs {
             integrator: a.integrator,
             rtol: a.rtol,
             contact: a.contact,
+            max_wear_change: a.max_wear_change,
         }
     }
 }

@@ -146,6 +146,7 @@ fn case_settings(
         irregularities,
         method: Some("closed-loop".into()),
         max_depth_step_mm: p.max_depth_step_mm,
+        max_wear_change: p.max_wear_change,
         distance_km: Some(p.max_distance_km()),
         set,
         wear_law: p.wear_law.clone(),

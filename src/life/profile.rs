@@ -35,6 +35,10 @@ pub struct ServiceProfile {
     /// Adaptive step: largest depth added per update (mm) [default 0.05].
     #[serde(default)]
     pub max_depth_step_mm: Option<f64>,
+    /// Shorten that step while the per-lap wear changes between updates by more than this
+    /// (`LongtermOptions::max_wear_change`) [default: off].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_wear_change: Option<f64>,
     /// Gaussian smoothing of each update's depth, σ (mm) [default 1].
     #[serde(default)]
     pub smoothing_mm: Option<f64>,

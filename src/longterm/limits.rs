@@ -149,6 +149,7 @@ mod tests {
             dynamics_level: 0,
             stage_s: Default::default(),
             last_wear_per_lap_m: None,
+            step_scale: 1.0,
         };
         assert!(!st.finished());
         st.evolution.push(row(40.0, 36.5, 30.0, 9.0));

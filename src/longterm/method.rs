@@ -151,7 +151,17 @@ pub struct LongtermOptions {
     /// Relative tolerance of every lap's dynamics (default 1e-4, the dynamics' own default).
     #[serde(default = "default_rtol")]
     pub rtol: f64,
+    /// Closed loop with a max-depth step: the largest [`super::state::wear_rate_change`] an
+    /// update may show before the next step shrinks (None: the fixed max-depth step). Each
+    /// update scales the step by `clamp(tol / change, ½, 1.5)`, never above the max-depth step
+    /// nor below 1/16 of it: where the wear rate moves fast between updates (a stiff feedback
+    /// on worn profiles) the steps get shorter, where it is steady they return to the bound.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_wear_change: Option<f64>,
 }
+
+/// Smallest fraction of the max-depth step the wear-change control goes down to.
+pub const MIN_STEP_SCALE: f64 = 1.0 / 16.0;
 
 fn default_integrator() -> Integrator {
     crate::dynamics::RunOptions::default().integrator
@@ -179,6 +189,7 @@ impl Default for LongtermOptions {
             past_limits: false,
             integrator: default_integrator(),
             rtol: default_rtol(),
+            max_wear_change: None,
         }
     }
 }
@@ -221,6 +232,17 @@ impl LongtermOptions {
                 }
             }
             _ => {}
+        }
+        if let Some(t) = self.max_wear_change {
+            if !(t.is_finite() && t > 0.0 && t <= 2.0) {
+                return Err(bad(format!("max wear change must be in (0, 2], got {t}")));
+            }
+            if !matches!(self.step, Step::MaxDepth { .. }) {
+                return Err(bad(
+                    "a max wear change controls the max-depth step: give a max depth step, not a multiplier"
+                        .into(),
+                ));
+            }
         }
         if self.method == Method::RealTime && self.step != (Step::Multiplier { laps: 1.0 }) {
             return Err(bad(

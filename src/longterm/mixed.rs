@@ -154,6 +154,7 @@ fn follower_state(
         dynamics_level: level,
         stage_s: StageSeconds::default(),
         last_wear_per_lap_m: None,
+        step_scale: 1.0,
         ..leader.clone()
     }
 }

@@ -97,6 +97,7 @@ impl WearRun {
             dynamics_level: 0,
             stage_s: Default::default(),
             last_wear_per_lap_m: None,
+            step_scale: 1.0,
         };
         Self::resume(sc, state)
     }
@@ -322,6 +323,7 @@ impl WearRun {
         Ok(match o.step {
             Step::Multiplier { laps } => laps.min(left),
             Step::MaxDepth { max_depth_step_m } => {
+                let max_depth_step_m = max_depth_step_m * self.state.step_scale;
                 let mut d1 = 0.0f64;
                 for (w, pair) in accs.iter().enumerate() {
                     for (side, acc) in pair.iter().enumerate() {
@@ -404,6 +406,30 @@ impl WearRun {
         start: Instant,
     ) -> Result<&EvolutionRow, LongtermError> {
         let update = Instant::now();
+        let per_lap: Vec<[Vec<f64>; 2]> = accs
+            .iter()
+            .map(|p| [p[0].depth_m().to_vec(), p[1].depth_m().to_vec()])
+            .collect();
+        let ds: Vec<[&[f64]; 2]> = accs
+            .iter()
+            .map(|p| [p[0].cell_length_m(), p[1].cell_length_m()])
+            .collect();
+        let change = self
+            .state
+            .last_wear_per_lap_m
+            .as_ref()
+            .and_then(|before| super::state::wear_rate_change(&per_lap, before, &ds));
+        if let (Some(tol), Some(c)) = (self.state.options.max_wear_change, change) {
+            // The wear rate this lap found against the last one: shorten the step where it
+            // moved by more than the tolerance, lengthen it back where it did not.
+            let factor = if c > 0.0 {
+                (tol / c).clamp(0.5, 1.5)
+            } else {
+                1.5
+            };
+            self.state.step_scale =
+                (self.state.step_scale * factor).clamp(super::method::MIN_STEP_SCALE, 1.0);
+        }
         let m = self.multiplier(accs)?;
         let mut new = Vec::with_capacity(accs.len());
         let mut steps = Vec::with_capacity(accs.len());
@@ -423,19 +449,6 @@ impl WearRun {
             steps.push(st);
         }
         self.state.stage_s.profile_update_s += update.elapsed().as_secs_f64();
-        let per_lap: Vec<[Vec<f64>; 2]> = accs
-            .iter()
-            .map(|p| [p[0].depth_m().to_vec(), p[1].depth_m().to_vec()])
-            .collect();
-        let ds: Vec<[&[f64]; 2]> = accs
-            .iter()
-            .map(|p| [p[0].cell_length_m(), p[1].cell_length_m()])
-            .collect();
-        let change = self
-            .state
-            .last_wear_per_lap_m
-            .as_ref()
-            .and_then(|before| super::state::wear_rate_change(&per_lap, before, &ds));
         self.finish_update(new, m, &steps, start)?;
         self.state.last_wear_per_lap_m = Some(per_lap);
         let row = self.state.evolution.last_mut().expect("just pushed");

@@ -158,6 +158,10 @@ pub struct Settings {
     /// file's `contact.normal_model`) [default: the vehicle file's].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub contact: Option<String>,
+    /// Closed loop: the largest change of the per-lap wear between updates before the step
+    /// shrinks (`LongtermOptions::max_wear_change`) [default: none, the fixed step].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_wear_change: Option<f64>,
 }
 
 impl Settings {
@@ -198,6 +202,7 @@ impl Settings {
             integrator: self.integrator.or(base.integrator),
             rtol: self.rtol.or(base.rtol),
             contact: self.contact.or(base.contact),
+            max_wear_change: self.max_wear_change.or(base.max_wear_change),
         }
     }
 
@@ -294,6 +299,7 @@ impl Settings {
                 })?,
             },
             rtol: s.rtol.unwrap_or(LongtermOptions::default().rtol),
+            max_wear_change: s.max_wear_change,
             ..LongtermOptions::default()
         };
         // `validate` says what is wrong in the options' own words; the flag is named here.

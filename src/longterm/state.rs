@@ -157,6 +157,14 @@ pub struct RunState {
     /// applied update, for that update's successor's [`EvolutionRow::wear_rate_change`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub last_wear_per_lap_m: Option<Vec<[Vec<f64>; 2]>>,
+    /// Closed loop with `max_wear_change`: the fraction of the max-depth step the next update
+    /// takes (1 without the control).
+    #[serde(default = "one")]
+    pub step_scale: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// Where a wear run's wall time goes, stage by stage of [`super::WearRun::step`] (s).
