@@ -1,6 +1,6 @@
 //! The closed loop's wear-change step control (`LongtermOptions::max_wear_change`): where the
 //! per-lap wear moves between updates by more than the tolerance, the next max-depth step
-//! shrinks (never below 1/16 of it), and a run saved and resumed under the control continues
+//! shrinks (never below a quarter of it), and a run saved and resumed under the control continues
 //! bit for bit (the step scale and the last per-lap wear are in the checkpoint). Suspended
 //! wheelset on the R500 test curve, 25 m/s, no irregularities (~1 s a lap).
 
@@ -49,7 +49,7 @@ fn steps(run: &WearRun) -> Vec<f64> {
 
 /// New profiles conform fast on the curve: the per-lap wear moves by more than 0.05 between the
 /// first updates, so with that tolerance the third update's step is below the 0.05 mm bound (and
-/// not below 1/16 of it), while the uncontrolled run keeps taking the bound. The first updates
+/// not below the control's floor), while the uncontrolled run keeps taking the bound. The first updates
 /// are identical (there is no earlier lap to compare its wear with).
 #[test]
 fn a_tight_wear_change_tolerance_shortens_the_step() {
@@ -64,10 +64,8 @@ fn a_tight_wear_change_tolerance_shortens_the_step() {
     assert_eq!(f[0].to_bits(), h[0].to_bits());
     let change = held.state().evolution[2].wear_rate_change.unwrap();
     assert!(change > 0.05, "the test needs a moving wear rate: {change}");
-    assert!(
-        h[2] < STEP_M * 0.99 && h[2] >= STEP_M / 16.0 * 0.99,
-        "{h:?}"
-    );
+    let floor = STEP_M * wheelwear::longterm::method::MIN_STEP_SCALE;
+    assert!(h[2] < STEP_M * 0.99 && h[2] >= floor * 0.99, "{h:?}");
     assert!(held.state().step_scale < 1.0);
 }
 

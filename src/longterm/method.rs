@@ -154,14 +154,20 @@ pub struct LongtermOptions {
     /// Closed loop with a max-depth step: the largest [`super::state::wear_rate_change`] an
     /// update may show before the next step shrinks (None: the fixed max-depth step). Each
     /// update scales the step by `clamp(tol / change, ½, 1.5)`, never above the max-depth step
-    /// nor below 1/16 of it: where the wear rate moves fast between updates (a stiff feedback
-    /// on worn profiles) the steps get shorter, where it is steady they return to the bound.
+    /// nor below [`MIN_STEP_SCALE`] of it: where the wear rate moves fast between updates (a
+    /// stiff feedback on worn profiles) the steps get shorter, where it is steady they return to
+    /// the bound.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_wear_change: Option<f64>,
 }
 
-/// Smallest fraction of the max-depth step the wear-change control goes down to.
-pub const MIN_STEP_SCALE: f64 = 1.0 / 16.0;
+/// Smallest fraction of the max-depth step the wear-change control goes down to. Late in a
+/// wheel's life the per-lap wear differs by 0.5–1 between updates even three laps apart (the
+/// lap's dynamics on hollow, flanging profiles are sensitive to µm changes of the profile:
+/// not a step error, and no step removes it); without a floor the control shrinks the step
+/// to nothing there (at 1/16 member 0's run took 3–20 laps per update from 25 000 km on). A
+/// quarter bounds the cost to that of a fixed step of a quarter of the bound.
+pub const MIN_STEP_SCALE: f64 = 0.25;
 
 fn default_integrator() -> Integrator {
     crate::dynamics::RunOptions::default().integrator
