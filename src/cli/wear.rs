@@ -165,12 +165,7 @@ fn print_finished(out: &std::path::Path) -> anyhow::Result<()> {
         pct(t.profile_update_s),
         pct(t.tables_s)
     );
-    let mut changes: Vec<f64> = st
-        .evolution
-        .iter()
-        .filter_map(|r| r.wear_rate_change)
-        .collect();
-    changes.sort_by(f64::total_cmp);
+    let changes = wheelwear::longterm::state::sorted_wear_rate_changes(&st.evolution);
     if let Some(&median) = changes
         .get(changes.len() / 2)
         .filter(|&&m| m > wheelwear::longterm::results::COARSE_STEP_CHANGE)

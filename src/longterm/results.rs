@@ -297,13 +297,8 @@ pub fn write_results_as(
         m.insert("dynamics_fallbacks".into(), Value::Array(fallbacks));
     }
     // How much each update's per-lap wear differed from the one before (closed loop).
-    let mut changes: Vec<f64> = st
-        .evolution
-        .iter()
-        .filter_map(|r| r.wear_rate_change)
-        .collect();
+    let changes = super::state::sorted_wear_rate_changes(&st.evolution);
     if let (Some(m), false) = (summary.as_object_mut(), changes.is_empty()) {
-        changes.sort_by(f64::total_cmp);
         m.insert(
             "wear_rate_change".into(),
             json!({

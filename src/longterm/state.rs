@@ -95,6 +95,14 @@ pub struct EvolutionRow {
     pub wear_rate_change: Option<f64>,
 }
 
+/// The recorded [`EvolutionRow::wear_rate_change`]s of `rows`, sorted (ascending): what the
+/// summary's and the reports' median and maximum are taken from.
+pub fn sorted_wear_rate_changes(rows: &[EvolutionRow]) -> Vec<f64> {
+    let mut c: Vec<f64> = rows.iter().filter_map(|r| r.wear_rate_change).collect();
+    c.sort_by(f64::total_cmp);
+    c
+}
+
 /// Relative L1 change between two updates' per-lap depth distributions, per wheel on the same
 /// grid: `Σ_k |a_k − b_k| ds_k / (½ Σ_k (|a_k| + |b_k|) ds_k)` summed over all wheels' nodes —
 /// 0 for the same wear, 2/3 when it doubles or halves, 2 for disjoint bands. None when the

@@ -191,12 +191,7 @@ pub fn life_table(r: &LifeResults) -> (Vec<String>, Vec<Vec<String>>) {
                 row.push(cell(x.map(|x| x.max_depth_m * 1e3)));
                 row.extend([x.map(|x| x.sd_mm), x.map(|x| x.sh_mm), x.map(|x| x.qr_mm)].map(cell));
             }
-            let mut changes: Vec<f64> = m
-                .evolution
-                .iter()
-                .filter_map(|e| e.wear_rate_change)
-                .collect();
-            changes.sort_by(f64::total_cmp);
+            let changes = crate::longterm::state::sorted_wear_rate_changes(&m.evolution);
             row.push(cell(changes.get(changes.len() / 2).copied()));
             row
         })
