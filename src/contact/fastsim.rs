@@ -88,8 +88,9 @@ pub struct FastsimWorkspace {
     /// Per strip: the first element that dissipates (its first sliding cell, or the trailing
     /// cell when only the edge release dissipates; the row's end when none does).
     first_dissipating: Vec<usize>,
-    /// The grid on the unit circle (a = b = 1), computed once: cell centres x̂ per element,
-    /// strip centres ŷ and cell lengths dx̂ per strip, and the pressure p̂ per element
+    /// The grid on the unit circle (a = b = 1), computed once by [`Self::stretched`] (empty
+    /// otherwise): cell centres x̂ per element, strip centres ŷ and cell lengths dx̂ per strip,
+    /// and the pressure p̂ per element
     /// normalised so that Σ p̂·dx̂·dŷ = 1. A patch's grid is this one scaled: x = a·x̂,
     /// y = b·ŷ, dx = a·dx̂, p = N/(a·b)·p̂ (the ellipse is the unit circle stretched).
     unit_x: Vec<f64>,
@@ -116,6 +117,7 @@ impl FastsimWorkspace {
     /// last-bit change of these nodes) stay as they were.
     pub fn stretched(nx: usize, ny: usize) -> Result<Self, ContactError> {
         let mut ws = Self::new(nx, ny)?;
+        (ws.unit_x, ws.unit_y, ws.unit_dx, ws.unit_p) = unit_grid(nx, ny);
         ws.stretched = true;
         Ok(ws)
     }
@@ -130,15 +132,14 @@ impl FastsimWorkspace {
             });
         }
         let n = nx * ny;
-        let (unit_x, unit_y, unit_dx, unit_p) = unit_grid(nx, ny);
         Ok(Self {
             nx,
             ny,
             first_dissipating: vec![0; ny],
-            unit_x,
-            unit_y,
-            unit_dx,
-            unit_p,
+            unit_x: Vec::new(),
+            unit_y: Vec::new(),
+            unit_dx: Vec::new(),
+            unit_p: Vec::new(),
             stretched: false,
             x_m: vec![0.0; n],
             y_m: vec![0.0; n],

@@ -168,14 +168,8 @@ pub fn sample_from(t_s: f64, s_m: f64, curvature: f64, detail: &[WheelsetState])
             lenoir_n: d.axlebox_friction_n,
             lenoir_elastic_n: d.axlebox_friction_elastic_n,
             lenoir_bound_n: d.axlebox_friction_bound_n,
-            bogie_yaw_rel_rad: d
-                .bogie_yaw_rel_rad
-                .is_finite()
-                .then_some(d.bogie_yaw_rel_rad),
-            bowl_friction_ratio: d
-                .bowl_friction_ratio
-                .is_finite()
-                .then_some(d.bowl_friction_ratio),
+            bogie_yaw_rel_rad: d.bogie_yaw_rel_rad,
+            bowl_friction_ratio: d.bowl_friction_ratio,
             wheels: std::array::from_fn(|i| {
                 let w = &d.wheels[i];
                 WheelSample {

@@ -76,12 +76,12 @@ pub struct WheelsetState {
     pub axlebox_friction_elastic_n: [[f64; 3]; 2],
     /// Friction bound μ_L × spring force of the same (N).
     pub axlebox_friction_bound_n: [[f64; 3]; 2],
-    /// Yaw of the bogie carrying this wheelset relative to the carbody (rad; NaN without a
+    /// Yaw of the bogie carrying this wheelset relative to the carbody (rad; None without a
     /// centre bowl): the bodies' yaws relative to their own track points plus the track's
     /// heading change between them (mean curvature × distance).
-    pub bogie_yaw_rel_rad: f64,
-    /// The bogie's centre-bowl yaw friction |M|/B (NaN without a bowl): 1 slides.
-    pub bowl_friction_ratio: f64,
+    pub bogie_yaw_rel_rad: Option<f64>,
+    /// The bogie's centre-bowl yaw friction |M|/B (None without a bowl): 1 slides.
+    pub bowl_friction_ratio: Option<f64>,
 }
 
 /// Half the base of the central differences that give the irregularity rates (m).

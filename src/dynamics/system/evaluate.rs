@@ -318,14 +318,10 @@ impl System<'_> {
                                 let k =
                                     0.5 * (tp[bogie].curvature_1_per_m + tp[car].curvature_1_per_m);
                                 let f = friction[ie];
-                                let ratio = if f[2][0] > 0.0 {
-                                    f[0][0].abs() / f[2][0]
-                                } else {
-                                    f64::NAN
-                                };
-                                (pose[bogie][4] - pose[car][4] + k * dx, ratio)
+                                let ratio = (f[2][0] > 0.0).then(|| f[0][0].abs() / f[2][0]);
+                                (Some(pose[bogie][4] - pose[car][4] + k * dx), ratio)
                             }
-                            None => (f64::NAN, f64::NAN),
+                            None => (None, None),
                         };
                         rec.push(WheelsetState {
                             bogie_yaw_rel_rad,
