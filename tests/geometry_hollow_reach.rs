@@ -86,3 +86,45 @@ fn a_failure_inside_the_smallest_reach_is_an_error() {
         .to_string();
     assert!(e.contains("end of the rail profile"), "{e}");
 }
+
+/// A wheel profile cut short on its field side (`tests/data/cl120_iter18_left.csv` kept up to
+/// y = 24.5 mm, the cut the garbled-file property found): the table's reach ends where the
+/// contact leaves the wheel, and the rows beyond it are copies of the last solved row — its Y
+/// included. Everything that reads Y as data (Δr(Y), the equivalent parameters, the conicity)
+/// reads the solved rows only, which increase strictly; the conicity at the amplitudes inside
+/// the reach is then a number (it was refused with "y must be strictly increasing", the copies'
+/// repeated Y).
+#[test]
+fn a_wheel_cut_short_gives_its_conicity_inside_the_reach() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/cl120_iter18_left.csv");
+    let full = Profile::builtin_or_file(&path.to_string_lossy(), ProfileKind::Wheel).unwrap();
+    let pts: Vec<(f64, f64)> = full
+        .y()
+        .iter()
+        .zip(full.z())
+        .map(|(&y, &z)| (y, z))
+        .filter(|p| p.0 <= 24.5e-3 + 1e-9)
+        .collect();
+    let cut = Profile::from_points("cut", ProfileKind::Wheel, &pts, None).unwrap();
+    let wheels = WheelsetProfiles::new(cut.clone(), cut, 1.360, 0.46).unwrap();
+    let o = TableOptions::default();
+    let t = GeometryTable::build(&wheels, &rails(), &o).expect("the table builds");
+    let reach = t.reach_m();
+    assert!(
+        reach.iter().any(|&r| r < o.y_max_m) && reach.iter().all(|&r| r >= MIN_REACH_M),
+        "reach {reach:?} m: the cut must shorten one side (else this test tests nothing)"
+    );
+    assert_eq!(
+        t.rows().len(),
+        2 * (o.y_max_m / o.step_m).round() as usize + 1
+    );
+    let s = t.solved_rows();
+    assert!(s.windows(2).all(|w| w[1].y_m > w[0].y_m));
+    assert!((s[0].y_m + reach[0]).abs() < 1e-12 && (s[s.len() - 1].y_m - reach[1]).abs() < 1e-12);
+    assert_eq!(t.equivalent().len(), s.len());
+    let amps = [1e-3, 2e-3, 4e-3, 6e-3];
+    let c = t
+        .try_conicity(&amps, Default::default())
+        .expect("the conicity inside the reach");
+    assert!(c.iter().all(|v| v.is_finite() && *v > 0.0), "{c:?}");
+}

@@ -252,8 +252,8 @@ fn rigid_summary(c: &Case) -> serde_json::Value {
         },
         "flange_contact_y_mm": { "left": l.map(|v| v * 1e3), "right": r.map(|v| v * 1e3) },
         "b0_mm": eq.first().map(|e| e.b0_m * 1e3),
-        "rows": c.table.rows().len(),
-        "max_iterations": c.table.rows().iter().map(|r| r.iterations).max(),
+        "rows": c.table.solved_rows().len(),
+        "max_iterations": c.table.solved_rows().iter().map(|r| r.iterations).max(),
         "jumps": c.table.jumps().iter().map(|j| json!({
             "side": j.side, "y_from_mm": j.y_from_m * 1e3, "y_to_mm": j.y_to_m * 1e3,
             "y_wheel_from_mm": j.y_wheel_m.0 * 1e3, "y_wheel_to_mm": j.y_wheel_m.1 * 1e3,
@@ -362,7 +362,12 @@ fn write_case(dir: &Path, sfx: &str, c: &Case) -> anyhow::Result<()> {
     match &c.elastic {
         None => {
             let eq = c.table.equivalent();
-            let rows = c.table.rows().iter().zip(&eq).map(|(r, e)| base_row(r, e));
+            let rows = c
+                .table
+                .solved_rows()
+                .iter()
+                .zip(&eq)
+                .map(|(r, e)| base_row(r, e));
             write_csv(&path, &HEADER, rows)?;
         }
         Some(e) => e.write_csv(&path)?,
@@ -441,7 +446,7 @@ fn figures(dir: &Path, cases: &[Case]) -> anyhow::Result<()> {
         for (j, side) in [Side::Left, Side::Right].into_iter().enumerate() {
             let pts = |f: &dyn Fn(&wheelwear::geometry::ContactPoint) -> f64| {
                 c.table
-                    .rows()
+                    .solved_rows()
                     .iter()
                     .flat_map(|r| {
                         let w = r.wheel(side);

@@ -154,7 +154,7 @@ impl ElasticCase {
         wheel_load_n: f64,
     ) -> anyhow::Result<Self> {
         let t = ElasticTable::build(wheels, rails, opts, &Material::default())?;
-        let ys: Vec<f64> = rigid.rows().iter().map(|r| r.y_m).collect();
+        let ys: Vec<f64> = rigid.solved_rows().iter().map(|r| r.y_m).collect();
         let c = ys.partition_point(|&y| y < 0.0);
         anyhow::ensure!(
             c < ys.len() && ys[c] == 0.0,

@@ -236,9 +236,19 @@ impl GeometryTable {
         self.reach_m
     }
 
-    /// The rows, sorted by Y.
+    /// The rows, sorted by Y, over the whole half-range: beyond a shortened reach
+    /// ([`Self::reach_m`]) they are copies of the last solved row, its Y included (an index
+    /// lookup beyond the reach sees the last contact). For anything that reads Y as data use
+    /// [`Self::solved_rows`].
     pub fn rows(&self) -> &[ContactSolution] {
         &self.rows
+    }
+
+    /// The rows the contact search solved, sorted by Y, strictly increasing: the rows within
+    /// `[−reach_m[0], reach_m[1]]`.
+    pub fn solved_rows(&self) -> &[ContactSolution] {
+        let k = |r: f64| ((r / self.opts.step_m).round() as usize).min(self.n_half);
+        &self.rows[self.n_half - k(self.reach_m[0])..=self.n_half + k(self.reach_m[1])]
     }
 
     /// The options the table was built with.
@@ -259,12 +269,12 @@ impl GeometryTable {
     /// Equivalent parameters per row.
     pub fn equivalent(&self) -> Vec<EquivalentParams> {
         // The grid always holds Y = 0 and ≥ 3 rows, the only failure conditions.
-        equivalent_params(&self.rows).unwrap_or_default()
+        equivalent_params(self.solved_rows()).unwrap_or_default()
     }
 
-    /// (Y, Δr) of the rows (m).
+    /// (Y, Δr) of the solved rows (m).
     pub fn dr_series(&self) -> (Vec<f64>, Vec<f64>) {
-        self.rows
+        self.solved_rows()
             .iter()
             .map(|r| {
                 (
