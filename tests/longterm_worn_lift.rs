@@ -102,73 +102,35 @@ fn elastic_worn_lift_laps_need_no_fallback_from_any_start() {
     }
 }
 
-/// One closed-loop iteration on the profiles of each failed run completes (before the fallback
-/// both stopped with the 2.2 m wheel lift on wheel 1L, at s = 1055 m and 1119 m of this lap).
+/// The rigid normal model, kept selectable, does not resolve this wall: it is ill-posed there.
+/// Its lap on the 798 km profiles with positions resolved to 0.1 µm (the fallback chain's first
+/// stage) gave, from the five starts of the set, a least inner-wheel load through the R588 curve
+/// of 64.1 kN (start 0, the one trajectory an earlier test of this file checked), a 2.2 m wheel
+/// lift at s = 1076 m (1e-9 m), 17.3, 27.6 and 13.7 kN (1e-6, 1e-4, 1e-3 m), against the
+/// 57.7 kN balance — decided by the last bits of the start, so no physical bound holds for it
+/// from every start, and that test was removed (the elastic test above holds the bound, and a
+/// tighter mean, from each). What does hold from every start is that one closed-loop iteration
+/// on the profiles of each failed run completes, with the fallback chain as its safety net
+/// (before the chain both stopped with the 2.2 m wheel lift on wheel 1L, at s = 1055 m and
+/// 1119 m of this lap).
 #[test]
-fn closed_loop_runs_the_lap_that_lifted_the_inner_wheel_on_worn_1_20_profiles() {
+fn rigid_closed_loop_runs_the_lap_that_lifted_the_inner_wheel_from_any_start() {
     for (stem, irr) in [("cl_lift_798km_noirr", false), ("cl_lift_213km_erri", true)] {
-        let sc = scenario(stem, irr);
-        let lap_m = sc.track.length_m();
-        let o = LongtermOptions {
-            method: Method::ClosedLoop,
-            step: Step::Multiplier { laps: 1.0 },
-            distance_m: lap_m,
-            ..LongtermOptions::default()
-        };
-        let mut run = WearRun::new(sc, o).unwrap();
-        let row = run
-            .step(&mut |_| {})
-            .unwrap_or_else(|e| panic!("{stem}: {e}"));
-        assert_eq!(row.iteration, 1, "{stem}");
+        for start in STARTS_M {
+            let sc = scenario(stem, irr);
+            let lap_m = sc.track.length_m();
+            let o = LongtermOptions {
+                method: Method::ClosedLoop,
+                step: Step::Multiplier { laps: 1.0 },
+                distance_m: lap_m,
+                initial_lateral_m: start,
+                ..LongtermOptions::default()
+            };
+            let mut run = WearRun::new(sc, o).unwrap();
+            let row = run
+                .step(&mut |_| {})
+                .unwrap_or_else(|e| panic!("{stem}, start {start} m: {e}"));
+            assert_eq!(row.iteration, 1, "{stem}, start {start} m");
+        }
     }
-}
-
-/// With positions resolved to 0.1 µm, the inner wheel keeps on average its quasi-static load
-/// through the R588 curve, where the outer wheel leans on the worn flange: the load transfer
-/// of the 286 mm cant deficiency, ΔQ = Σ m a h / (2b), computed here from the vehicle data.
-#[test]
-fn inner_wheel_keeps_its_quasi_static_load_against_the_worn_flange() {
-    let sc = scenario("cl_lift_798km_noirr", false);
-    let sys = sc.system(40.0, 0.0).unwrap();
-    let opts = RunOptions {
-        distance_m: 1110.0,
-        atol_position_m: 1e-7,
-        ..RunOptions::default()
-    };
-    let r = simulate(&sys, &opts, &mut |_| {}).unwrap_or_else(|f| panic!("{}", f.error));
-    // Quasi-static balance in the circular curve (s 1048…1110 m: R588, 130 mm cant).
-    let q_inner_n = quasi_static_inner_load_n(&sc);
-    let (mut sum, mut n, mut min_q, mut max_y) = (0.0, 0, f64::INFINITY, 0.0f64);
-    for s in r.history.samples.iter().filter(|s| s.s_m > 1050.0) {
-        let q = s.wheelsets[0].wheels[0].q_n;
-        sum += q;
-        n += 1;
-        min_q = min_q.min(q);
-        max_y = max_y.max(-s.wheelsets[0].y_m);
-    }
-    let mean = sum / n as f64;
-    // The stretch is the one of the failure: the outer wheel at its tread → flange hand-over
-    // (the wall at Y = −6.39 mm; measured Y −6.361…−6.375 mm).
-    assert!(
-        max_y > 6.3e-3,
-        "the wheelset no longer reaches the hand-over: max |Y| {:.3} mm",
-        max_y * 1e3
-    );
-    // No lift at all (measured least load 64.1 kN = 1.11 of quasi-static; 0 before the fix).
-    assert!(
-        min_q > 0.5 * q_inner_n,
-        "least inner wheel load {:.1} kN, quasi-static {:.1} kN",
-        min_q * 1e-3,
-        q_inner_n * 1e-3
-    );
-    // Measured mean 64.1 kN vs the 57.7 kN balance (+11 %): the balance leaves out the primary
-    // suspension's lateral pull at axle height (2 × 0.6 MN/m × 6.4 mm = 7.7 kN, −2.4 kN of
-    // transfer), the gyroscopic moment (0.4 kN) and the contacts' exact positions; 15 % holds
-    // those while a lifting wheel (mean ≤ 30 kN in the failing run) is far outside.
-    assert!(
-        (mean - q_inner_n).abs() < 0.15 * q_inner_n,
-        "mean inner wheel load {:.1} kN, quasi-static {:.1} kN",
-        mean * 1e-3,
-        q_inner_n * 1e-3
-    );
 }
