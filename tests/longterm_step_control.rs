@@ -7,6 +7,7 @@
 use std::path::Path;
 use wheelwear::dynamics::scenario::Scenario;
 use wheelwear::geometry::TableOptions;
+use wheelwear::longterm::settings::{DEFAULT_MAX_WEAR_CHANGE, Settings};
 use wheelwear::longterm::{LongtermOptions, Method, RunState, Step, WearRun};
 use wheelwear::track::Track;
 use wheelwear::vehicle::load_vehicle;
@@ -111,4 +112,34 @@ fn the_control_refuses_a_multiplier_and_a_bad_tolerance() {
             "{bad}: {e}"
         );
     }
+}
+
+/// The settings (flags, config and study keys, service profiles) turn the control on by default
+/// with the adaptive step, at [`DEFAULT_MAX_WEAR_CHANGE`]; 0 turns it off (the fixed step); a
+/// multiplier runs without it; a value given is kept.
+#[test]
+fn the_adaptive_closed_loop_runs_the_control_by_default() {
+    let tol = |s: Settings| s.options(1354.0).unwrap().max_wear_change;
+    assert_eq!(tol(Settings::default()), Some(DEFAULT_MAX_WEAR_CHANGE));
+    let off = Settings {
+        max_wear_change: Some(0.0),
+        ..Settings::default()
+    };
+    assert_eq!(tol(off), None);
+    let given = Settings {
+        max_wear_change: Some(0.15),
+        max_depth_step_mm: Some(0.025),
+        ..Settings::default()
+    };
+    assert_eq!(tol(given), Some(0.15));
+    let multiplier = Settings {
+        multiplier: Some(10.0),
+        ..Settings::default()
+    };
+    assert_eq!(tol(multiplier), None);
+    let method_iv = Settings {
+        method: Some("lateral-classes".into()),
+        ..Settings::default()
+    };
+    assert_eq!(tol(method_iv), None);
 }

@@ -44,7 +44,8 @@ pub struct LifeArgs {
     #[arg(long, value_name = "MM", value_parser = super::number::finite)]
     max_depth_step_mm: Option<f64>,
     /// Shorten the update step while the per-lap wear changes between updates by more than this
-    /// (relative L1, e.g. 0.3; overrides the profile's `max_wear_change`) [default: off].
+    /// (relative L1; overrides the profile's `max_wear_change`; 0 = off, the fixed step)
+    /// [default: 0.3].
     #[arg(long, value_name = "CHANGE", value_parser = super::number::finite)]
     max_wear_change: Option<f64>,
     /// Output folder [default: reports/out/life/<profile name>].
@@ -180,8 +181,8 @@ pub fn run(a: LifeArgs) -> anyhow::Result<()> {
     }
     if let Some(c) = a.max_wear_change {
         anyhow::ensure!(
-            c > 0.0 && c <= 2.0,
-            "--max-wear-change must be in (0, 2], got {c}"
+            (0.0..=2.0).contains(&c),
+            "--max-wear-change must be in [0, 2] (0: off), got {c}"
         );
         profile.max_wear_change = Some(c);
     }

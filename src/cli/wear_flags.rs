@@ -34,7 +34,8 @@ pub struct SettingsArgs {
     #[arg(long, value_parser = super::number::finite)]
     pub max_depth_step_mm: Option<f64>,
     /// Closed loop: shorten the max-depth step while the per-lap wear changes between updates by
-    /// more than this (relative L1, evolution.csv's wear_rate_change; e.g. 0.3) [default: off].
+    /// more than this (relative L1, evolution.csv's wear_rate_change); 0 = off, the fixed step
+    /// [default: 0.3 with the adaptive step].
     #[arg(long, value_parser = super::number::finite)]
     pub max_wear_change: Option<f64>,
     /// Distance to wear (km) [default: one lap].

@@ -36,7 +36,7 @@ pub struct ServiceProfile {
     #[serde(default)]
     pub max_depth_step_mm: Option<f64>,
     /// Shorten that step while the per-lap wear changes between updates by more than this
-    /// (`LongtermOptions::max_wear_change`) [default: off].
+    /// (`LongtermOptions::max_wear_change`; 0 = off, the fixed step) [default 0.3].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_wear_change: Option<f64>,
     /// Gaussian smoothing of each update's depth, σ (mm) [default 1].

@@ -22,6 +22,12 @@ pub const DEFAULT_TRACK: &str = "tracks/reference-line.toml";
 pub const DEFAULT_CASE_KM: f64 = 1000.0;
 /// Default adaptive step of the closed loop (mm).
 pub const DEFAULT_STEP_MM: f64 = 0.05;
+/// Default bound of the closed loop's wear-change step control (`--max-wear-change`; 0 turns
+/// it off): at a fixed 0.05 mm step the closed loop on worn profiles is stiff in its update
+/// step (the next lap's wear overshoots threefold, README "step convergence"), and its 13 000 km
+/// answer moved by 25 % on one wheel between two integrators; under the control at 0.3 it
+/// follows the 0.0125 mm step's answer and the integrators agree within 5 %.
+pub const DEFAULT_MAX_WEAR_CHANGE: f64 = 0.3;
 /// Default multiplier of methods I–IV (laps per update).
 pub const DEFAULT_MULTIPLIER: f64 = 100.0;
 
@@ -159,7 +165,8 @@ pub struct Settings {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub contact: Option<String>,
     /// Closed loop: the largest change of the per-lap wear between updates before the step
-    /// shrinks (`LongtermOptions::max_wear_change`) [default: none, the fixed step].
+    /// shrinks (`LongtermOptions::max_wear_change`); 0 turns the control off (the fixed step)
+    /// [default: [`DEFAULT_MAX_WEAR_CHANGE`] with the adaptive step, none with a multiplier].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_wear_change: Option<f64>,
 }
@@ -249,6 +256,12 @@ impl Settings {
                 laps: DEFAULT_MULTIPLIER,
             },
         };
+        let max_wear_change = match (s.max_wear_change, step) {
+            (Some(v), _) if v == 0.0 => None,
+            (Some(v), _) => Some(v),
+            (None, Step::MaxDepth { .. }) => Some(DEFAULT_MAX_WEAR_CHANGE),
+            (None, Step::Multiplier { .. }) => None,
+        };
         let lap_m = s.lap_m;
         let distance_m = match s.distance_km {
             Some(d) => d * 1e3,
@@ -299,7 +312,7 @@ impl Settings {
                 })?,
             },
             rtol: s.rtol.unwrap_or(LongtermOptions::default().rtol),
-            max_wear_change: s.max_wear_change,
+            max_wear_change,
             ..LongtermOptions::default()
         };
         // `validate` says what is wrong in the options' own words; the flag is named here.
