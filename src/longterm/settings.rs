@@ -257,7 +257,7 @@ impl Settings {
             },
         };
         let max_wear_change = match (s.max_wear_change, step) {
-            (Some(v), _) if v == 0.0 => None,
+            (Some(0.0), _) => None,
             (Some(v), _) => Some(v),
             (None, Step::MaxDepth { .. }) => Some(DEFAULT_MAX_WEAR_CHANGE),
             (None, Step::Multiplier { .. }) => None,
