@@ -26,10 +26,11 @@ use super::poly::{CellRanges, Poly};
 use super::setup::PlacedRail;
 use crate::profile::{Profile, SplinePoint};
 
-/// At most this many local minima are kept per scan (the lowest ones). 8, not 4: a worn,
-/// nearly conformal flange alone can offer four minima within 0.04 mm, which crowded the
-/// tread minimum out of the scan (the second-point choice in `search` needs to see it).
-pub(crate) const MAX_MINIMA: usize = 8;
+/// At most this many local minima are kept per scan (the lowest ones). Not 4: a worn, nearly
+/// conformal flange alone can offer four minima within 0.04 mm, which crowded the tread minimum
+/// out of the scan (the second-point choice in `search` needs to see it); 12, not 8: the elastic
+/// table keeps 8 and needs the next one to fade its kept ones toward the cut.
+pub(crate) const MAX_MINIMA: usize = 12;
 
 /// |z''| below this (1/m) counts as flat: transverse radius beyond 10 km → `f64::INFINITY`.
 pub(crate) const FLAT_CURVATURE_PER_M: f64 = 1e-4;

@@ -97,7 +97,7 @@ pub struct PointResult {
 
 /// Most loaded points of one wheel (the rigid model uses two, the elastic one up to
 /// `elastic_table::MAX_PATCHES`).
-pub const MAX_POINTS: usize = 4;
+pub const MAX_POINTS: usize = 8;
 
 /// The solved contacts of one wheel (up to `MAX_POINTS` points).
 #[derive(Debug, Clone, Copy)]
