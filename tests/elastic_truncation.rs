@@ -10,10 +10,9 @@
 
 mod common;
 
-use common::{root, worn_120_scenario};
+use common::{one_lap_row, root, worn_120_scenario};
 use wheelwear::contact::material::Material;
 use wheelwear::geometry::{RailPair, TableOptions, WheelsetProfiles};
-use wheelwear::longterm::{LongtermOptions, Method, Step, WearRun};
 use wheelwear::profile::{Profile, ProfileKind};
 use wheelwear::wheel_rail::elastic_table::{
     CH_H, CH_SLOPE, CUT_FADE_M, ElasticTable, truncation_lift_m,
@@ -82,16 +81,7 @@ fn the_force_field_is_continuous_in_the_profile_at_the_worn_hand_over() {
 fn a_lap_wears_alike_on_profiles_a_tenth_of_a_micrometre_apart() {
     for start in [0.0, 1e-9, 1e-6, 1e-4, 1e-3] {
         let area = |stem: &str| {
-            let sc = worn_120_scenario(stem, true);
-            let o = LongtermOptions {
-                method: Method::ClosedLoop,
-                step: Step::Multiplier { laps: 1.0 },
-                distance_m: sc.track.length_m(),
-                initial_lateral_m: start,
-                ..LongtermOptions::default()
-            };
-            let mut run = WearRun::new(sc, o).unwrap();
-            run.step(&mut |_| {}).unwrap().wheels[0][0].worn_area_m2
+            one_lap_row(worn_120_scenario(stem, true), start).wheels[0][0].worn_area_m2
         };
         let (a, b) = (area("cl120_1360km_a"), area("cl120_1360km_b"));
         println!(

@@ -48,10 +48,10 @@ pub fn worn_120_scenario_with(stem: &str, irregularities: bool, extra: &[&str]) 
     Scenario::new(model, track, irr, TableOptions::default()).unwrap()
 }
 
-/// One closed-loop update over one lap (m = 1) from the lateral start `start_m`: what its
-/// evolution row says of the lap's dynamics fallback (`None`: the default integrator ran it).
+/// One closed-loop update over one lap (m = 1) from the lateral start `start_m`: its evolution
+/// row (worn areas, depths, the lap's dynamics fallback).
 #[allow(dead_code)] // not every test binary that includes `common` uses it
-pub fn one_lap_fallback(sc: Scenario, start_m: f64) -> Option<String> {
+pub fn one_lap_row(sc: Scenario, start_m: f64) -> wheelwear::longterm::EvolutionRow {
     use wheelwear::longterm::{LongtermOptions, Method, Step, WearRun};
     let o = LongtermOptions {
         method: Method::ClosedLoop,
@@ -61,5 +61,12 @@ pub fn one_lap_fallback(sc: Scenario, start_m: f64) -> Option<String> {
         ..LongtermOptions::default()
     };
     let mut run = WearRun::new(sc, o).unwrap();
-    run.step(&mut |_| {}).unwrap().dynamics_fallback.clone()
+    run.step(&mut |_| {}).unwrap().clone()
+}
+
+/// What [`one_lap_row`] says of the lap's dynamics fallback (`None`: the default integrator ran
+/// it).
+#[allow(dead_code)] // not every test binary that includes `common` uses it
+pub fn one_lap_fallback(sc: Scenario, start_m: f64) -> Option<String> {
+    one_lap_row(sc, start_m).dynamics_fallback
 }
