@@ -5,7 +5,8 @@
 //! 0.31 of one 0.0125 mm update) on the 1:20 closed loop from start 0 at ≈ 1 360 km (reference
 //! line, 40 m/s, ERRI-low). At the tread → flange hand-over of 1L (Y ≈ 6.3–6.4 mm) eight minima
 //! lie within 50 µm. With four kept per row the two tables' lateral forces differed by up to
-//! 6.8 kN and one lap's wear on 1L by a factor 2.3 (9.8 against 22.8·10⁻³ mm²); the wear-change
+//! 6.8 kN (with the cut fade already in) and one lap's wear on 1L by a factor 2.3 (10.7 against
+//! 24.4·10⁻³ mm² before this change); the wear-change
 //! control then saw the per-lap wear change by 0.7–1.1 at every update, whatever the step.
 
 mod common;

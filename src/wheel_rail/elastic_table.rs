@@ -22,7 +22,7 @@
 //! of a µm of profile (at Y = 6.40 mm the fourth and fifth were 0.1 µm apart), the rows' minima
 //! were paired differently with their neighbours', and the lateral force between two rows
 //! changed by kN: in the R588/R1040 curves the wheelset found a different equilibrium, and one
-//! lap's wear on 1L went from 9.8·10⁻³ to 22.8·10⁻³ mm² for 0.125 µm more wear on the profile
+//! lap's wear on 1L went from 10.7·10⁻³ to 24.4·10⁻³ mm² for 0.125 µm more wear on the profile
 //! (the update's per-lap wear changed by 0.7–1.1 at every update, whatever the step). A row now
 //! keeps `MAX_PATCHES` = 8 (the scan offers up to 12), and a kept minimum within `CUT_FADE_M` of
 //! the lowest dropped one rises smoothly by up to `FADE_M`, so a minimum meets the cut unloaded
