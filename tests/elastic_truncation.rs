@@ -5,7 +5,7 @@
 //! 0.31 of one 0.0125 mm update) on the 1:20 closed loop from start 0 at ≈ 1 360 km (reference
 //! line, 40 m/s, ERRI-low). At the tread → flange hand-over of 1L (Y ≈ 6.3–6.4 mm) eight minima
 //! lie within 50 µm. With four kept per row the two tables' lateral forces differed by up to
-//! 6.8 kN (with the cut fade already in) and one lap's wear on 1L by a factor 2.3 (10.7 against
+//! 6.8 kN and one lap's wear on 1L by a factor 2.3 (10.7 against
 //! 24.4·10⁻³ mm² before this change); the wear-change
 //! control then saw the per-lap wear change by 0.7–1.1 at every update, whatever the step.
 
@@ -15,9 +15,7 @@ use common::{one_lap_row, root, worn_120_scenario};
 use wheelwear::contact::material::Material;
 use wheelwear::geometry::{RailPair, TableOptions, WheelsetProfiles};
 use wheelwear::profile::{Profile, ProfileKind};
-use wheelwear::wheel_rail::elastic_table::{
-    CH_H, CH_SLOPE, CUT_FADE_M, ElasticTable, truncation_lift_m,
-};
+use wheelwear::wheel_rail::elastic_table::{CH_H, CH_SLOPE, ElasticTable};
 
 fn table(stem: &str) -> ElasticTable {
     let read = |side: &str| {
@@ -92,24 +90,4 @@ fn a_lap_wears_alike_on_profiles_a_tenth_of_a_micrometre_apart() {
         );
         assert!((a - b).abs() < 0.02 * a, "start {start}: {a} / {b} m²");
     }
-}
-
-/// The cut's lift is 0 from `CUT_FADE_M` below the cut, the full fade at the cut, and C¹:
-/// continuous with a slope that matches its finite difference and vanishes at both ends.
-#[test]
-fn the_truncation_lift_is_a_c1_ramp_to_the_fade() {
-    assert_eq!(truncation_lift_m(CUT_FADE_M), 0.0);
-    assert_eq!(truncation_lift_m(2.0 * CUT_FADE_M), 0.0);
-    let full = truncation_lift_m(0.0);
-    assert!(full > 0.0 && truncation_lift_m(-1e-6) == full);
-    let h = 1e-3 * CUT_FADE_M;
-    for x in [0.0, CUT_FADE_M] {
-        let slope = (truncation_lift_m(x + h) - truncation_lift_m(x - h)) / (2.0 * h);
-        // One-sided second-order terms: |slope| ≤ (6 F / τ²)·h.
-        assert!(slope.abs() < 6.0 * full / CUT_FADE_M / CUT_FADE_M * h * 1.01);
-    }
-    let mid = (truncation_lift_m(0.5 * CUT_FADE_M - h) - truncation_lift_m(0.5 * CUT_FADE_M + h))
-        / (2.0 * h);
-    // Half way the slope is 1.5 F/τ; the central difference is off by ≈ 2 (h/τ)² ≈ 2e-6.
-    assert!((mid - 1.5 * full / CUT_FADE_M).abs() < 1e-4 * mid, "{mid}");
 }

@@ -21,15 +21,15 @@
 //! penetrating under a 100 kN wheel. With four kept per row, which four changed with a fraction
 //! of a µm of profile (at Y = 6.40 mm the fourth and fifth were 0.1 µm apart), the rows' minima
 //! were paired differently with their neighbours', and the lateral force between two rows
-//! changed by kN: in the R588/R1040 curves the wheelset found a different equilibrium, and one
-//! lap's wear on 1L went from 10.7·10⁻³ to 24.4·10⁻³ mm² for 0.125 µm more wear on the profile
-//! (the update's per-lap wear changed by 0.7–1.1 at every update, whatever the step). A row now
-//! keeps `MAX_PATCHES` = 8 (the scan offers up to 12), and a kept minimum within `CUT_FADE_M` of
-//! the lowest dropped one rises smoothly by up to `FADE_M`, so a minimum meets the cut unloaded
-//! from either side; an interpolated wheel with more than `MAX_PATCHES` candidates from its two
-//! rows is cut the same way. The same lap is then continuous in the profile (between the
-//! two profiles, seven laps: 23.7 … 28.8·10⁻³ mm², monotonic). Rows with at most `MAX_PATCHES` minima (new
-//! profiles) are unchanged.
+//! changed by kN: in the R1040 curve the wheelset found another equilibrium, and one lap's wear
+//! on 1L went from 10.7·10⁻³ to 24.4·10⁻³ mm² for 0.125 µm more wear on the profile. A row now
+//! keeps `MAX_PATCHES` = 8 (the scan offers up to 12) and the same lap is continuous in the
+//! profile. Beyond eight the cut is still hard. A smooth lift of the kept minima toward the cut
+//! (a smoothstep over 20 µm of height to the 0.2 mm fade) was tried and removed: its slope, ten
+//! times the fade's, is a force the contact angle does not carry (not conservative), and on worn
+//! flanges it drove a chatter of the wheel load between 0 and 835 kN at ≈ 315 Hz (R588, 1R,
+//! s.d. 114 kN against 28 kN without it). Rows with at most four minima (new profiles) are as
+//! before.
 //!
 //! Hertz scaling is exact for fixed curvatures: a, b ∝ N^{1/3}, approach ∝ N^{2/3}; each minimum
 //! stores its patch at N_REF, bounded by the real gap between the profiles as the wear bounds
@@ -59,9 +59,6 @@ pub const MARGIN_M: f64 = 2e-3;
 /// A minimum missing from a neighbouring row rises by this much across the interval (m): twice
 /// the penetration under a 100 kN wheel load, so it is unloaded before the next row.
 const FADE_M: f64 = 0.2e-3;
-/// Kept minima closer than this (m) below the lowest dropped one (the `MAX_PATCHES + 1`-th) rise
-/// by up to `FADE_M` (module doc, "Truncation").
-pub const CUT_FADE_M: f64 = 20e-6;
 /// The table extends this far beyond the rigid table's ±Y_max (m).
 const EXTRA_RANGE_M: f64 = 6e-3;
 /// Two minima of neighbouring rows are the same minimum if their wheel positions differ less (m).
@@ -186,19 +183,6 @@ pub enum ElasticTableError {
     Contact(#[from] ContactError),
 }
 
-/// Rise (m) of a kept minimum `below_cut_m` under the lowest dropped one: `FADE_M` at the cut,
-/// 0 from `CUT_FADE_M` below it, a C¹ smoothstep between (module doc, "Truncation").
-pub fn truncation_lift_m(below_cut_m: f64) -> f64 {
-    let s = (1.0 - below_cut_m / CUT_FADE_M).clamp(0.0, 1.0);
-    FADE_M * s * s * (3.0 - 2.0 * s)
-}
-
-/// d(`truncation_lift_m`)/d(below_cut_m) (−).
-fn truncation_lift_slope(below_cut_m: f64) -> f64 {
-    let s = (1.0 - below_cut_m / CUT_FADE_M).clamp(0.0, 1.0);
-    -FADE_M * 6.0 * s * (1.0 - s) / CUT_FADE_M
-}
-
 fn row_of(
     m: &WheelMinima,
     sign: f64,
@@ -212,7 +196,6 @@ fn row_of(
         slopes: [[0.0; NCH]; MAX_PATCHES],
     };
     let inv = |r: f64| if r.is_finite() { 1.0 / r } else { 0.0 };
-    let h_cut = (m.n > MAX_PATCHES).then(|| m.minima[MAX_PATCHES].h_m);
     for g in m.minima[..m.n].iter().take(MAX_PATCHES) {
         let p = &g.point;
         let curv = PrincipalCurvatures::from_geometry(
@@ -233,7 +216,7 @@ fn row_of(
         c[CH_Y_WHEEL] = p.y_wheel_m;
         c[CH_Y_RAIL] = p.y_rail_m;
         c[CH_U] = sign * p.y_track_m;
-        c[CH_H] = g.h_m + h_cut.map_or(0.0, |h| truncation_lift_m(h - g.h_m));
+        c[CH_H] = g.h_m;
         c[CH_SLOPE] = p.contact_angle_rad.tan();
         c[CH_TILT] = g.tilt_m_per_rad;
         c[CH_RADIUS] = p.rolling_radius_m;
@@ -453,17 +436,6 @@ impl ElasticTable {
         let c = &mut cand[..k];
         c.sort_by(|x, y| x.ch[CH_H].total_cmp(&y.ch[CH_H]));
         let n = k.min(MAX_PATCHES);
-        // Both rows' minima can be more than MAX_PATCHES: the kept ones near the cut rise as a
-        // row's do ("Truncation"), so none leaves the set with load as Y moves.
-        if k > MAX_PATCHES {
-            let (h_cut, dcut) = (c[MAX_PATCHES].ch[CH_H], c[MAX_PATCHES].dh_dy);
-            for m in &mut c[..n] {
-                let below = h_cut - m.ch[CH_H];
-                m.dh_dy += truncation_lift_slope(below) * (dcut - m.dh_dy);
-                m.ch[CH_H] += truncation_lift_m(below);
-            }
-            c[..n].sort_by(|x, y| x.ch[CH_H].total_cmp(&y.ch[CH_H]));
-        }
         let mut out = TableWheel {
             n,
             minima: [cand[0]; MAX_PATCHES],
