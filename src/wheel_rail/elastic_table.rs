@@ -25,8 +25,9 @@
 //! on 1L went from 10.7·10⁻³ to 24.4·10⁻³ mm² for 0.125 µm more wear on the profile. A row now
 //! keeps `MAX_PATCHES` = 8 (the scan offers up to 12) and the same lap is continuous in the
 //! profile. Beyond eight the cut is still hard. A smooth lift of the kept minima toward the cut
-//! (a smoothstep over 20 µm of height to the 0.2 mm fade) was tried and removed: its slope, ten
-//! times the fade's, is a force the contact angle does not carry (not conservative), and on worn
+//! (a smoothstep over 20 µm of height to the 0.2 mm fade) was tried and removed: its slope (up
+//! to 15 mm of lift per mm of relative height) is a force the contact angle does not carry (not
+//! conservative), and on worn
 //! flanges it drove a chatter of the wheel load between 0 and 835 kN at ≈ 315 Hz (R588, 1R,
 //! s.d. 114 kN against 28 kN without it). Rows with at most four minima (new profiles) are as
 //! before.
