@@ -191,10 +191,7 @@ impl<'a> System<'a> {
         let static_wheel_load_n = vec![0.5 * model.total_mass_kg() * GRAVITY_M_S2 / n as f64; n];
         let g = model.contact.dynamics_grid;
         let scratch = (0..n)
-            .map(|_| {
-                crate::contact::FastsimWorkspace::new(g[0], g[1])
-                    .map(|fastsim| ContactScratch { fastsim })
-            })
+            .map(|_| ContactScratch::new(g[0], g[1]))
             .collect::<Result<Vec<_>, _>>()?;
         let nstate = layout.n;
         // The two model builders (suspended wheelset: 1 body, 2 elements; Y25: 7 and 10) stay

@@ -25,7 +25,7 @@
 
 use super::elastic_table::{
     CH_H, CH_RADIUS, CH_RAIL_CURV, CH_SLOPE, CH_TILT, CH_U, CH_WHEEL_CURV, CH_Y_RAIL, CH_Y_WHEEL,
-    ElasticTable, TableMinimum,
+    ElasticTable, TableMinimum, TableWheel,
 };
 use super::kinematics::{Wheel, WheelsetMotion, axes, creepages, cross};
 use super::rigid::{
@@ -103,6 +103,51 @@ pub fn place(
     side: usize,
     pose: &RelativePose,
 ) -> Option<([PlacedPatch; MAX_POINTS], usize)> {
+    let mut scratch = PlaceScratch::default();
+    let n = place_into(table, side, pose, &mut scratch)?;
+    Some((scratch.placed, n))
+}
+
+/// Reusable storage of [`place_into`]: the table's minima and the placed patches of one wheel.
+#[derive(Debug, Clone, Copy)]
+pub struct PlaceScratch {
+    /// The table's minima at the wheel's position.
+    pub minima: TableWheel,
+    /// The placed patches (the first `n` that [`place_into`] returns are valid).
+    pub placed: [PlacedPatch; MAX_POINTS],
+}
+
+impl Default for PlaceScratch {
+    fn default() -> Self {
+        let minimum = TableMinimum {
+            ch: [0.0; super::elastic_table::NCH],
+            dh_dy: 0.0,
+        };
+        Self {
+            minima: TableWheel {
+                n: 0,
+                minima: [minimum; super::elastic_table::MAX_PATCHES],
+            },
+            placed: [PlacedPatch {
+                minimum,
+                gap_m: f64::INFINITY,
+                gap_rate_mps: 0.0,
+                contact_angle_rad: 0.0,
+                arm_m: 0.0,
+                u_m: 0.0,
+            }; MAX_POINTS],
+        }
+    }
+}
+
+/// [`place`] into `scratch` (the right-hand side's form: nothing copied or cleared per call);
+/// returns the number of patches, `scratch.placed[..n]`.
+pub fn place_into(
+    table: &ElasticTable,
+    side: usize,
+    pose: &RelativePose,
+    scratch: &mut PlaceScratch,
+) -> Option<usize> {
     let s = if side == 0 { 1.0 } else { -1.0 };
     let ow = table.wheel_offset_m[side];
     let r0 = table.nominal_radius_m;
@@ -113,15 +158,11 @@ pub fn place(
     let y_eff_rate = s * pose.y_rate_mps + (-ow * sn + r0 * c) * th_rate;
     let p = ow * sn + r0 * (1.0 - c);
     let p_rate = (ow * c + r0 * sn) * th_rate;
-    let w = table.lookup(side, y_eff)?;
-    let mut out = [PlacedPatch {
-        minimum: w.minima[0],
-        gap_m: f64::INFINITY,
-        gap_rate_mps: 0.0,
-        contact_angle_rad: 0.0,
-        arm_m: 0.0,
-        u_m: 0.0,
-    }; MAX_POINTS];
+    if !table.lookup_into(side, y_eff, &mut scratch.minima) {
+        return None;
+    }
+    let w = &scratch.minima;
+    let out = &mut scratch.placed;
     let n = w.n.min(MAX_POINTS);
     for k in 0..n {
         let m = w.minima[k];
@@ -149,7 +190,7 @@ pub fn place(
             u_m: ch[CH_U] + du,
         };
     }
-    Some((out, n))
+    Some(n)
 }
 
 /// Solves the normal loads and creep forces of both wheels of a wheelset at `pose` into `out`
@@ -164,11 +205,11 @@ pub fn solve_wheelset_elastic(
 ) -> Result<(), ContactFailure> {
     for (i, wheel) in [Wheel::Left, Wheel::Right].into_iter().enumerate() {
         let w = &mut out[i];
-        *w = WheelResult::empty();
-        let Some((patches, n)) = place(table, i, pose) else {
+        w.clear();
+        let Some(n) = place_into(table, i, pose, &mut scratch.place) else {
             return Err(ContactFailure::OffRail(wheel, pose.y_m));
         };
-        for pp in &patches[..n] {
+        for pp in &scratch.place.placed[..n] {
             let normal_n = pp.normal_n();
             if normal_n <= 0.0 {
                 continue;

@@ -147,6 +147,8 @@ struct Row {
     n: usize,
     ch: [[f64; NCH]; MAX_PATCHES],
     slopes: [[f64; NCH]; MAX_PATCHES],
+    /// `pairs(self, next row)`, kept at build time so that a lookup does not pair again.
+    to_next: [Option<usize>; MAX_PATCHES],
 }
 
 /// The rows of one wheel.
@@ -195,6 +197,7 @@ fn row_of(
         n: 0,
         ch: [[0.0; NCH]; MAX_PATCHES],
         slopes: [[0.0; NCH]; MAX_PATCHES],
+        to_next: [None; MAX_PATCHES],
     };
     let inv = |r: f64| if r.is_finite() { 1.0 / r } else { 0.0 };
     for g in m.minima[..m.n].iter().take(MAX_PATCHES) {
@@ -294,6 +297,7 @@ fn set_slopes(rows: &mut [Row], step_m: f64) {
             slopes[j] = std::array::from_fn(|k| (b[k] - a[k]) / d);
         }
         rows[i].slopes = slopes;
+        rows[i].to_next = to_hi;
     }
 }
 
@@ -389,60 +393,92 @@ impl ElasticTable {
     /// The minima of wheel `side` at side-frame position `y_side_m`, C¹ in it; `None` outside
     /// the table (the wheel has left its rail) or for a NaN position. No allocation.
     pub fn lookup(&self, side: usize, y_side_m: f64) -> Option<TableWheel> {
+        let mut out = TableWheel {
+            n: 0,
+            minima: [TableMinimum {
+                ch: [0.0; NCH],
+                dh_dy: 0.0,
+            }; MAX_PATCHES],
+        };
+        self.lookup_into(side, y_side_m, &mut out).then_some(out)
+    }
+
+    /// [`Self::lookup`] into `out` (the right-hand side's form: no copy of the minima); `false`
+    /// outside the table, `out` then unchanged.
+    pub fn lookup_into(&self, side: usize, y_side_m: f64, out: &mut TableWheel) -> bool {
         let s = &self.sides[side];
         let last = s.rows.len() - 1;
         let t = (y_side_m - s.y0_m) / self.step_m;
         if !(t >= 0.0 && t <= last as f64) {
-            return None;
+            return false;
         }
         let i = (t.floor() as usize).min(last - 1);
         let w = t - i as f64;
         let (ra, rb) = (&s.rows[i], &s.rows[i + 1]);
         let h = self.step_m;
         let (hb, dhb) = hermite(w);
-        let mut cand = [TableMinimum {
-            ch: [0.0; NCH],
-            dh_dy: 0.0,
-        }; 2 * MAX_PATCHES];
+        // Candidates: a's minima (matched to b's or fading) then b's unmatched ones, each as
+        // (height, source): source < MAX_PATCHES is a's minimum, else b's minimum − MAX_PATCHES.
+        let mut cand = [(0.0f64, 0usize); 2 * MAX_PATCHES];
         let mut k = 0;
         let mut used_b = [false; MAX_PATCHES];
-        let to_b = pairs(ra, rb);
+        let to_b = &ra.to_next;
         for ja in 0..ra.n {
             let ca = &ra.ch[ja];
-            cand[k] = match to_b[ja] {
+            let h_k = match to_b[ja] {
                 Some(jb) => {
                     used_b[jb] = true;
                     let (cb, ma, mb) = (&rb.ch[jb], &ra.slopes[ja], &rb.slopes[jb]);
-                    TableMinimum {
-                        ch: std::array::from_fn(|q| {
-                            hb[0] * ca[q] + hb[1] * h * ma[q] + hb[2] * cb[q] + hb[3] * h * mb[q]
-                        }),
-                        dh_dy: (dhb[0] * ca[CH_H]
-                            + dhb[1] * h * ma[CH_H]
-                            + dhb[2] * cb[CH_H]
-                            + dhb[3] * h * mb[CH_H])
-                            / h,
-                    }
+                    hb[0] * ca[CH_H]
+                        + hb[1] * h * ma[CH_H]
+                        + hb[2] * cb[CH_H]
+                        + hb[3] * h * mb[CH_H]
                 }
-                None => fade(ca, w, -ca[CH_SLOPE], FADE_M / h),
+                None => ca[CH_H] + FADE_M * w,
             };
+            cand[k] = (h_k, ja);
             k += 1;
         }
         for jb in 0..rb.n {
             if !used_b[jb] {
-                cand[k] = fade(&rb.ch[jb], 1.0 - w, -rb.ch[jb][CH_SLOPE], -FADE_M / h);
+                cand[k] = (rb.ch[jb][CH_H] + FADE_M * (1.0 - w), MAX_PATCHES + jb);
                 k += 1;
             }
         }
         let c = &mut cand[..k];
-        c.sort_by(|x, y| x.ch[CH_H].total_cmp(&y.ch[CH_H]));
+        // Stable, as the sort of the whole minima was: equal heights keep their source order.
+        c.sort_by(|x, y| x.0.total_cmp(&y.0));
         let n = k.min(MAX_PATCHES);
-        let mut out = TableWheel {
-            n,
-            minima: [cand[0]; MAX_PATCHES],
-        };
-        out.minima[..n].copy_from_slice(&cand[..n]);
-        Some(out)
+        for (slot, &(_, src)) in out.minima.iter_mut().zip(&c[..n]) {
+            *slot = if src < MAX_PATCHES {
+                let ja = src;
+                let ca = &ra.ch[ja];
+                match to_b[ja] {
+                    Some(jb) => {
+                        let (cb, ma, mb) = (&rb.ch[jb], &ra.slopes[ja], &rb.slopes[jb]);
+                        TableMinimum {
+                            ch: std::array::from_fn(|q| {
+                                hb[0] * ca[q]
+                                    + hb[1] * h * ma[q]
+                                    + hb[2] * cb[q]
+                                    + hb[3] * h * mb[q]
+                            }),
+                            dh_dy: (dhb[0] * ca[CH_H]
+                                + dhb[1] * h * ma[CH_H]
+                                + dhb[2] * cb[CH_H]
+                                + dhb[3] * h * mb[CH_H])
+                                / h,
+                        }
+                    }
+                    None => fade(ca, w, -ca[CH_SLOPE], FADE_M / h),
+                }
+            } else {
+                let cb = &rb.ch[src - MAX_PATCHES];
+                fade(cb, 1.0 - w, -cb[CH_SLOPE], -FADE_M / h)
+            };
+        }
+        out.n = n;
+        true
     }
 }
 

@@ -156,9 +156,7 @@ fn mirrored_motion_mirrors_the_wheel_forces() {
     let mat = Material::default();
     let (t, _) = table(1.0 / 40.0, &mat);
     let cm = ContactModel::new(mat, 0.36, TangentialModel::Fastsim, [10, 10]).unwrap();
-    let mut scratch = ContactScratch {
-        fastsim: crate::contact::FastsimWorkspace::new(10, 10).unwrap(),
-    };
+    let mut scratch = ContactScratch::new(10, 10).unwrap();
     for (y, th) in [(1e-3, 1e-4), (4e-3, 2e-3), (6.5e-3, 9e-3)] {
         let (z, th0) = static_pose(&t, y, 2.0 * 100e3, None).unwrap();
         let solve = |s: f64, scratch: &mut ContactScratch| {

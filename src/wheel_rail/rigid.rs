@@ -137,6 +137,18 @@ pub enum ContactFailure {
 pub struct ContactScratch {
     /// FASTSIM workspace.
     pub fastsim: FastsimWorkspace,
+    /// The elastic model's minima and placed patches of the wheel being solved.
+    pub place: super::elastic::PlaceScratch,
+}
+
+impl ContactScratch {
+    /// Scratch with a FASTSIM workspace of `nx` × `ny` elements.
+    pub fn new(nx: usize, ny: usize) -> Result<Self, crate::contact::ContactError> {
+        Ok(Self {
+            fastsim: FastsimWorkspace::new(nx, ny)?,
+            place: Default::default(),
+        })
+    }
 }
 
 /// Load fractions of the (up to two) points of a wheel carrying `load_n` in total.
@@ -386,6 +398,23 @@ impl WheelResult {
     /// Makes this [`Self::empty`].
     fn reset(&mut self) {
         *self = Self::empty();
+    }
+
+    /// Makes this equal to [`Self::empty`] without rewriting the unused points (the elastic
+    /// right-hand side's form: a whole `empty()` is 2 kB written per wheel and evaluation).
+    pub fn clear(&mut self) {
+        for p in &mut self.points {
+            if p.is_some() {
+                *p = None;
+            }
+        }
+        self.n = 0;
+        self.force_n = [0.0; 3];
+        self.moment_nm = [0.0; 3];
+        self.axle_torque_nm = 0.0;
+        self.y_n = 0.0;
+        self.q_n = 0.0;
+        self.lifted = false;
     }
 }
 
