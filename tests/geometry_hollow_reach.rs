@@ -11,12 +11,12 @@
 
 use std::path::Path;
 use wheelwear::contact::material::Material;
-use wheelwear::geometry::table::MIN_REACH_M;
+use wheelwear::geometry::table::{FLANK_ANGLE_RAD, MIN_FLANK_REACH_M, MIN_REACH_M};
 use wheelwear::geometry::{
     ContactSearch, GeometryTable, RailPair, Side, TableOptions, WheelsetProfiles,
 };
 use wheelwear::profile::{Profile, ProfileKind};
-use wheelwear::wheel_rail::elastic_table::{ElasticTable, MARGIN_M};
+use wheelwear::wheel_rail::elastic_table::{CH_SLOPE, ElasticTable, MARGIN_M};
 
 fn wheels() -> WheelsetProfiles {
     let read = |side: &str| {
@@ -60,12 +60,15 @@ fn a_table_on_hollow_wheels_ends_where_the_rail_head_ends() {
     assert_eq!(rigid.reach_m(), [o.y_max_m; 2]);
 }
 
-/// A search that fails closer to the centre than the smallest reach is still an error: the
-/// same hollow wheels in a gauge narrowed by 6 mm (each flange 3 mm closer to its rail) meet the
-/// end of the rail profile before 8 mm, and the table is refused; narrowed by 2 mm they still
-/// build, the right wheel's reach about 1 mm shorter than in the nominal gauge.
+/// A search that fails closer to the centre than the smallest reach is an error unless the wheel
+/// is on its flank there, beyond the flangeway clearance (`FLANK_ANGLE_RAD`,
+/// `MIN_FLANK_REACH_M`). The same hollow wheels in a gauge narrowed by 2 mm build, the right
+/// wheel's reach about 1 mm shorter than in the nominal gauge; narrowed by 6 mm (each flange
+/// 3 mm closer) they meet the end of the rail profile before 8 mm, on the flank (82°), and the
+/// table ends there (until the flank criterion this was refused); narrowed by 15 mm the flank
+/// is met inside the clearance and the table is refused.
 #[test]
-fn a_failure_inside_the_smallest_reach_is_an_error() {
+fn a_failure_inside_the_smallest_reach_is_an_error_off_the_flank() {
     let o = TableOptions::default();
     let mat = Material::new(210e9, 0.28).unwrap();
     let gauge = |g: f64| RailPair::uic60(0.025f64.atan(), g).unwrap();
@@ -81,8 +84,17 @@ fn a_failure_inside_the_smallest_reach_is_an_error() {
         narrower >= MIN_REACH_M && (nominal - narrower - 1e-3).abs() < 0.5e-3,
         "reach {narrower} m against {nominal} m in the nominal gauge"
     );
-    let e = ElasticTable::build(&wheels(), &gauge(1.429), &o, &mat)
-        .expect_err("6 mm narrower fails before 8 mm")
+    let t = ElasticTable::build(&wheels(), &gauge(1.429), &o, &mat)
+        .expect("6 mm narrower ends on the flank");
+    let reach = t.range_m(1).1;
+    assert!(
+        reach > MIN_FLANK_REACH_M && reach < MIN_REACH_M,
+        "{reach} m"
+    );
+    let lowest = t.lookup(1, reach).unwrap().minima[0];
+    assert!(lowest.ch[CH_SLOPE].atan().abs() >= FLANK_ANGLE_RAD);
+    let e = ElasticTable::build(&wheels(), &gauge(1.420), &o, &mat)
+        .expect_err("15 mm narrower is on the flank inside the clearance")
         .to_string();
     assert!(e.contains("end of the rail profile"), "{e}");
 }

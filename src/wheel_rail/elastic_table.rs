@@ -301,6 +301,15 @@ fn set_slopes(rows: &mut [Row], step_m: f64) {
     }
 }
 
+/// Whether a wheel's rows may end before `reach_m` (`geometry::table`): the reach is beyond
+/// `MIN_REACH_M`, or beyond `MIN_FLANK_REACH_M` with the last row's lowest minimum on the
+/// flange flank (`FLANK_ANGLE_RAD`).
+fn may_end(reach_m: f64, last: Option<&Row>) -> bool {
+    use crate::geometry::table::{FLANK_ANGLE_RAD, MIN_FLANK_REACH_M, MIN_REACH_M};
+    let on_flank = |r: &Row| r.n > 0 && r.ch[0][CH_SLOPE].atan().abs() >= FLANK_ANGLE_RAD;
+    reach_m > MIN_REACH_M || (reach_m > MIN_FLANK_REACH_M && last.is_some_and(on_flank))
+}
+
 /// Hermite basis (h00, h10, h01, h11) at w and its derivative with respect to w.
 fn hermite(w: f64) -> ([f64; 4], [f64; 4]) {
     let (w2, w3) = (w * w, w * w * w);
@@ -357,8 +366,9 @@ impl ElasticTable {
                         }
                         // Beyond the smallest reach of a contact table the wheel may leave
                         // its rail — or a worn flange reach below the modelled rail head: the
-                        // table ends there, as the rigid table does (`MIN_REACH_M`).
-                        Err(_) if k as f64 * step > crate::geometry::table::MIN_REACH_M => break,
+                        // table ends there, as the rigid table does (`MIN_REACH_M`, or the
+                        // last row on the flange flank: `FLANK_ANGLE_RAD`).
+                        Err(_) if k > 1 && may_end(k as f64 * step, out.last()) => break,
                         Err(e) => return Err(e.into()),
                     }
                 }
