@@ -166,14 +166,13 @@ fn print_finished(out: &std::path::Path) -> anyhow::Result<()> {
         pct(t.tables_s)
     );
     let changes = wheelwear::longterm::state::sorted_wear_rate_changes(&st.evolution);
-    if let Some(&median) = changes
+    let floor = wheelwear::longterm::method::MIN_STEP_SCALE;
+    let at_floor = st.options.max_wear_change.is_some() && st.step_scale <= floor * (1.0 + 1e-9);
+    if let Some(note) = changes
         .get(changes.len() / 2)
-        .filter(|&&m| m > wheelwear::longterm::results::COARSE_STEP_CHANGE)
+        .and_then(|&median| change_note(median, at_floor))
     {
-        println!(
-            "note: an update's per-lap wear differs from the one before by {median:.2} (median, 0 = same, 2 = disjoint): \
-             the update step outruns the wear-dynamics feedback; halve --max-depth-step-mm and compare"
-        );
+        println!("{note}");
     }
     if let Some((wheel, what)) = st.stopped_at_limit() {
         println!(
@@ -182,4 +181,51 @@ fn print_finished(out: &std::path::Path) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// The closing note on the per-update change of the per-lap wear (median `median`), if it is
+/// over [`wheelwear::longterm::results::COARSE_STEP_CHANGE`]: with the wear-change control at
+/// its smallest step (`at_floor`) a smaller step does not remove the change — measured on the
+/// 1:40 wheels at 13 000 km, 0.02–0.44 between updates of one lap each (README, "Session 14") —
+/// so the advice is to compare starts or an ensemble, not to halve the step.
+fn change_note(median: f64, at_floor: bool) -> Option<String> {
+    if median.is_nan() || median <= wheelwear::longterm::results::COARSE_STEP_CHANGE {
+        return None;
+    }
+    let head = format!(
+        "note: an update's per-lap wear differs from the one before by {median:.2} (median, 0 = same, 2 = disjoint)"
+    );
+    Some(if at_floor {
+        format!(
+            "{head} with the wear-change control at its smallest step ({} of --max-depth-step-mm): on these worn \
+             wheels one lap's wear moves with µm of profile, so the run is one sample of a scattered answer; \
+             compare --initial-lateral-mm starts or an ensemble (`wheelwear life`) before quoting one number",
+            wheelwear::longterm::method::MIN_STEP_SCALE
+        )
+    } else {
+        format!(
+            "{head}: the update step outruns the wear-dynamics feedback; halve --max-depth-step-mm and compare"
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::change_note;
+
+    /// Below the threshold nothing is said; above it the advice depends on whether the control
+    /// can still shorten the step: halving is advised only where it can.
+    #[test]
+    fn the_note_advises_halving_only_where_the_step_can_still_shrink() {
+        assert_eq!(change_note(0.3, false), None);
+        assert_eq!(change_note(0.3, true), None);
+        assert_eq!(change_note(f64::NAN, true), None);
+        let free = change_note(0.62, false).unwrap();
+        assert!(free.contains("0.62") && free.contains("halve"), "{free}");
+        let floor = change_note(0.62, true).unwrap();
+        assert!(
+            floor.contains("0.62") && !floor.contains("halve") && floor.contains("ensemble"),
+            "{floor}"
+        );
+    }
 }
