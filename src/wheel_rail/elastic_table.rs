@@ -32,6 +32,12 @@
 //! s.d. 114 kN against 28 kN without it). Rows with at most four minima (new profiles) are as
 //! before.
 //!
+//! **Ends.** Rows are swept outward until the wheel leaves its rail; a table may end short of
+//! `geometry::table::MIN_REACH_M` where its last row's lowest minimum is on the flange flank
+//! (worn flanges meet the end of the modelled rail head, whose flank the real rail continues).
+//! Beyond such an end, up to `FLANK_EXTENSION_M`, a lookup continues the rail's flank along its
+//! tangent: the last row's minima lowered by their own slopes (`flank_beyond`).
+//!
 //! Hertz scaling is exact for fixed curvatures: a, b ∝ N^{1/3}, approach ∝ N^{2/3}; each minimum
 //! stores its patch at N_REF, bounded by the real gap between the profiles as the wear bounds
 //! its patches (`contact::conformal`: on a near-conformal worn tread the lateral semi-axis is
@@ -44,6 +50,7 @@
 use crate::contact::{
     ContactError, ContactGap, HertzPatch, Material, PrincipalCurvatures, contact_patch,
 };
+use crate::geometry::table::FLANK_ANGLE_RAD;
 use crate::geometry::{
     ContactSearch, GeometryError, RailPair, Side, TableOptions, WheelMinima, WheelsetProfiles,
 };
@@ -60,6 +67,10 @@ pub const MARGIN_M: f64 = 2e-3;
 /// A minimum missing from a neighbouring row rises by this much across the interval (m): twice
 /// the penetration under a 100 kN wheel load, so it is unloaded before the next row.
 const FADE_M: f64 = 0.2e-3;
+/// How far beyond a table that ends on the flange flank a lookup continues along the rail's
+/// flank (m, `ElasticTable::flank_beyond`): on a 76° flank 2 mm of Y is 8 mm of approach, which
+/// no wheel load reaches.
+pub const FLANK_EXTENSION_M: f64 = 2e-3;
 /// The table extends this far beyond the rigid table's ±Y_max (m).
 const EXTRA_RANGE_M: f64 = 6e-3;
 /// Two minima of neighbouring rows are the same minimum if their wheel positions differ less (m).
@@ -305,7 +316,7 @@ fn set_slopes(rows: &mut [Row], step_m: f64) {
 /// `MIN_REACH_M`, or beyond `MIN_FLANK_REACH_M` with the last row's lowest minimum on the
 /// flange flank (`FLANK_ANGLE_RAD`).
 fn may_end(reach_m: f64, last: Option<&Row>) -> bool {
-    use crate::geometry::table::{FLANK_ANGLE_RAD, MIN_FLANK_REACH_M, MIN_REACH_M};
+    use crate::geometry::table::{MIN_FLANK_REACH_M, MIN_REACH_M};
     let on_flank = |r: &Row| r.n > 0 && r.ch[0][CH_SLOPE].atan().abs() >= FLANK_ANGLE_RAD;
     reach_m > MIN_REACH_M || (reach_m > MIN_FLANK_REACH_M && last.is_some_and(on_flank))
 }
@@ -420,7 +431,7 @@ impl ElasticTable {
         let last = s.rows.len() - 1;
         let t = (y_side_m - s.y0_m) / self.step_m;
         if !(t >= 0.0 && t <= last as f64) {
-            return false;
+            return t > last as f64 && self.flank_beyond(s, (t - last as f64) * self.step_m, out);
         }
         let i = (t.floor() as usize).min(last - 1);
         let w = t - i as f64;
@@ -488,6 +499,32 @@ impl ElasticTable {
             };
         }
         out.n = n;
+        true
+    }
+}
+
+impl ElasticTable {
+    /// Beyond the table's far end by `dy_m` (≤ `FLANK_EXTENSION_M`) where its last row's lowest
+    /// minimum is on the flange flank (`FLANK_ANGLE_RAD`: the table ended where the worn flange
+    /// met the end of the modelled rail head): the rail's flank goes on along its tangent, so the
+    /// last row's minima are kept, each lowered by its own slope, H − z_r'·dy (dH/dY = −z_r', the
+    /// envelope theorem), their geometry frozen. `false` (off the rail) otherwise.
+    fn flank_beyond(&self, s: &SideRows, dy_m: f64, out: &mut TableWheel) -> bool {
+        let r = &s.rows[s.rows.len() - 1];
+        let on_flank = r.n > 0 && r.ch[0][CH_SLOPE].atan().abs() >= FLANK_ANGLE_RAD;
+        if !(on_flank && dy_m <= FLANK_EXTENSION_M) {
+            return false;
+        }
+        for k in 0..r.n {
+            let mut ch = r.ch[k];
+            ch[CH_H] -= ch[CH_SLOPE] * dy_m;
+            out.minima[k] = TableMinimum {
+                ch,
+                dh_dy: -ch[CH_SLOPE],
+            };
+        }
+        out.n = r.n;
+        out.minima[..r.n].sort_by(|a, b| a.ch[CH_H].total_cmp(&b.ch[CH_H]));
         true
     }
 }
