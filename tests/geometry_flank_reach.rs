@@ -1,21 +1,19 @@
-//! A contact table on a worn 1:20 flange ends where the flange meets the end of the rail head,
-//! short of the smallest reach, instead of failing the run. Profiles: the suspended wheelset's
+//! A worn 1:20 flange that reaches the end of the modelled rail head keeps its contact instead of
+//! ending the contact table. Profiles: the suspended wheelset's
 //! wheels of the 1:20 closed loop after update 106 (2 486 km; reference line, 40 m/s, ERRI-low;
 //! `tests/data/cl120_2486km_*.csv`). The run stopped at that update: "at Y = 7.800 mm the left
 //! wheel meets its rail only at the end of the rail profile" — the built-in UIC60 head ends at its
-//! 1:20 flank, which the 1:20 inclination makes vertical, and the elastic contact table had to
-//! reach 8 mm (`MIN_REACH_M`). The row before has the left wheel on its flange flank, ≥ 55°
-//! (`FLANK_ANGLE_RAD`): a lateral force of at least 1.4 times the wheel load, which no running
-//! wheelset passes without climbing, so the table may end there.
+//! 1:20 flank tangent point. There the scan's lowest sample was the rail's end, and the tangent
+//! point 0.5 mm inside it lay between that sample and the next: `geometry::minima` now looks
+//! there before it takes the end point itself as the contact (a vertex contact, as on the hollow
+//! wheels of `geometry_hollow_reach.rs`).
 
 use std::path::Path;
 use wheelwear::contact::material::Material;
-use wheelwear::geometry::table::{FLANK_ANGLE_RAD, MIN_REACH_M};
-use wheelwear::geometry::{
-    ContactSearch, GeometryTable, RailPair, Side, TableOptions, WheelsetProfiles,
-};
+use wheelwear::geometry::table::FLANK_ANGLE_RAD;
+use wheelwear::geometry::{GeometryTable, RailPair, TableOptions, WheelsetProfiles};
 use wheelwear::profile::{Profile, ProfileKind};
-use wheelwear::wheel_rail::elastic_table::{CH_SLOPE, ElasticTable, MARGIN_M};
+use wheelwear::wheel_rail::elastic_table::{CH_H, CH_SLOPE, CH_Y_WHEEL, ElasticTable};
 
 fn wheels(worn: bool) -> WheelsetProfiles {
     let read = |side: &str| {
@@ -36,39 +34,51 @@ fn rails() -> RailPair {
     RailPair::uic60(0.05f64.atan(), 1.435).unwrap()
 }
 
-/// The elastic table (what the dynamics read) on the worn wheels: the left wheel's rows end
-/// between 6 mm and the smallest reach, at a row whose lowest gap minimum is on the flank, and
-/// one step further the gap minimum lies at the end of the rail profile — why it ends there. The
-/// other direction and the right wheel reach Y_max + 6 mm. (The rigid table reaches its ±15 mm:
-/// its wheelset-frame Y leaves out the roll's r0·θ shift, as in `geometry_hollow_reach.rs`.)
+/// The elastic table reaches its whole range (Y_max + 6 mm). At 7.80 mm, the row the run
+/// stopped at, the left wheel's lowest minimum is the tangent point just inside the rail's end
+/// that the scan stepped over: it continues its neighbours (the wheel point within 0.1 mm of
+/// the mean of the rows at 7.75 and 7.85 mm, the contact angle within 1°), on the flank, with
+/// the contact angle the wheel's slope (a tangent point, to the interpolation between rows:
+/// 1e-4 relative). Across the hand-over,
+/// sampled every 1 µm, the lowest height moves no faster than the steeper of the two samples'
+/// own derivatives dH/dY (5 % + 0.01 for the change between samples): no jump.
 #[test]
-fn a_worn_1_20_flange_on_the_rail_heads_end_ends_the_table_there() {
+fn a_worn_1_20_flange_at_the_end_of_the_rail_head_keeps_its_contact() {
     let o = TableOptions::default();
-    let mat = Material::new(210e9, 0.28).unwrap();
-    let t = ElasticTable::build(&wheels(true), &rails(), &o, &mat).expect("the table builds");
+    let t = ElasticTable::build(&wheels(true), &rails(), &o, &Material::default())
+        .expect("the table builds");
     let full = o.y_max_m + 6e-3;
-    let ((l0, l1), (r0, r1)) = (t.range_m(0), t.range_m(1));
-    let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
-    assert!(close(l0, -full) && close(r0, -full) && close(r1, full));
-    assert!(l1 < MIN_REACH_M && l1 > 6e-3, "left wheel reaches {l1} m");
-    let lowest = t.lookup(0, l1).expect("the last row").minima[0];
-    let angle = lowest.ch[CH_SLOPE].atan().abs();
-    assert!(angle >= FLANK_ANGLE_RAD, "{} deg", angle.to_degrees());
-    let mut search = ContactSearch::new(&wheels(true), &rails(), &o.search).unwrap();
-    let e = search
-        .wheel_minima(Side::Left, l1 + o.step_m, MARGIN_M)
-        .expect_err("one step beyond the reach the search fails")
-        .to_string();
-    assert!(e.contains("end of the rail profile"), "{e}");
+    for side in 0..2 {
+        let (a, b) = t.range_m(side);
+        assert!(
+            (a + full).abs() < 1e-9 && (b - full).abs() < 1e-9,
+            "{a} .. {b}"
+        );
+    }
+    let at = |y: f64| t.lookup(0, y).unwrap().minima[0];
+    let (m, before, after) = (at(7.8e-3), at(7.75e-3), at(7.85e-3));
+    let mid = 0.5 * (before.ch[CH_Y_WHEEL] + after.ch[CH_Y_WHEEL]);
+    assert!((m.ch[CH_Y_WHEEL] - mid).abs() < 0.1e-3, "{m:?}");
+    let angle = |m: &wheelwear::wheel_rail::elastic_table::TableMinimum| m.ch[CH_SLOPE].atan();
+    assert!((angle(&m) - 0.5 * (angle(&before) + angle(&after))).abs() < 1f64.to_radians());
+    assert!(angle(&m).abs() >= FLANK_ANGLE_RAD);
+    let wheel_slope = wheels(true).left.eval(m.ch[CH_Y_WHEEL]).slope;
+    let mismatch = (m.ch[CH_SLOPE] - wheel_slope).abs() / wheel_slope.abs();
+    assert!(mismatch < 1e-4, "slope mismatch {mismatch}");
+    let lowest = |y: f64| t.lookup(0, y).unwrap().minima[0];
+    let mut prev = lowest(7.6e-3);
+    for i in 1..=400 {
+        let y = 7.6e-3 + i as f64 * 1e-6;
+        let m = lowest(y);
+        let rate = (m.ch[CH_H] - prev.ch[CH_H]).abs() / 1e-6;
+        let bound = 1.05 * m.dh_dy.abs().max(prev.dh_dy.abs()) + 0.01;
+        assert!(
+            rate <= bound,
+            "Y = {y}: the lowest height moves {rate} against {bound}"
+        );
+        prev = m;
+    }
+    // The rigid table's rows (wheelset-frame Y, no roll shift) stay short of the end.
     let rigid = GeometryTable::build(&wheels(true), &rails(), &o).unwrap();
     assert_eq!(rigid.reach_m(), [o.y_max_m; 2]);
-}
-
-/// On the new wheels the flank never ends a table: both sides reach Y_max (the new S1002's 70°
-/// flank meets the rail's R13 corner well inside the head).
-#[test]
-fn new_wheels_reach_the_whole_table() {
-    let o = TableOptions::default();
-    let t = GeometryTable::build(&wheels(false), &rails(), &o).unwrap();
-    assert_eq!(t.reach_m(), [o.y_max_m; 2]);
 }

@@ -1,4 +1,5 @@
-//! A contact table on wheels worn hollow ends where the geometry ends instead of failing the run.
+//! A contact table on wheels worn hollow touches the end of the rail head instead of failing the
+//! run.
 //! Profiles: member 4 of the built-in `network` ensemble at 36 528 km (`tests/data/
 //! hollow_36528km_*.csv`; 1R worn 3.9 mm deep, the wheels drawn 0.15 mm larger (left) and 0.19 mm
 //! smaller (right) than nominal), 1:40 rails.
@@ -6,17 +7,15 @@
 //! 1:20 flank 14.26 mm below the top: the contact search finds the gap minimum at the end of the
 //! rail profile and refuses the row. The ensemble member stopped there, at the build of the
 //! elastic table, which covers ±(15 + 6) mm of side-frame position whether or not the dynamics
-//! can get there; now the table ends at the last solved row and a wheelset that went beyond it
-//! would stop the dynamics as off its rail.
+//! can get there; then the table ended at the last solved row; now the row is a contact on the
+//! rail's end point (`geometry::minima`, vertex contacts).
 
 use std::path::Path;
 use wheelwear::contact::material::Material;
-use wheelwear::geometry::table::{FLANK_ANGLE_RAD, MIN_FLANK_REACH_M, MIN_REACH_M};
-use wheelwear::geometry::{
-    ContactSearch, GeometryTable, RailPair, Side, TableOptions, WheelsetProfiles,
-};
+use wheelwear::geometry::table::{FLANK_ANGLE_RAD, MIN_REACH_M};
+use wheelwear::geometry::{GeometryTable, RailPair, TableOptions, WheelsetProfiles};
 use wheelwear::profile::{Profile, ProfileKind};
-use wheelwear::wheel_rail::elastic_table::{CH_SLOPE, ElasticTable, MARGIN_M};
+use wheelwear::wheel_rail::elastic_table::{CH_SLOPE, CH_Y_RAIL, CH_Y_WHEEL, ElasticTable};
 
 fn wheels() -> WheelsetProfiles {
     let read = |side: &str| {
@@ -31,72 +30,74 @@ fn rails() -> RailPair {
     RailPair::uic60(0.025f64.atan(), 1.435).unwrap()
 }
 
-/// The elastic table (what the dynamics read) builds; the right wheel's side ends at the last
-/// solved row, beyond the smallest reach and short of the table's Y_max + 6 mm (the left wheel
-/// and the other direction reach it), and one step further the gap minimum lies at the end of
-/// the rail profile — the reason it stops there. The rigid table's rows stop short of that
-/// (its wheelset-frame Y does not include the roll's r0·θ shift), so it reaches its ±15 mm.
+/// The elastic table (what the dynamics read) builds over its whole range on both wheels: where
+/// the right wheel's worn flange reaches the end of the rail head (10.5 mm, the row the member
+/// stopped at) its lowest minimum is the contact on the rail's end point — on the flank, its
+/// contact angle the wheel's own slope there (closed form, 1e-9: a vertex has no tangent). The
+/// rigid table (no vertex contacts) reaches its ±15 mm: in wheelset-frame Y with the roll it
+/// stays short of the rail's end.
 #[test]
-fn a_table_on_hollow_wheels_ends_where_the_rail_head_ends() {
+fn a_table_on_hollow_wheels_touches_the_end_of_the_rail_head() {
     let o = TableOptions::default();
     let mat = Material::new(210e9, 0.28).unwrap();
     let t = ElasticTable::build(&wheels(), &rails(), &o, &mat).expect("the table builds");
     let full = o.y_max_m + 6e-3;
-    let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
-    let ((l0, l1), (r0, r1)) = (t.range_m(0), t.range_m(1));
+    for side in 0..2 {
+        let (a, b) = t.range_m(side);
+        assert!(
+            (a + full).abs() < 1e-9 && (b - full).abs() < 1e-9,
+            "{a} .. {b}"
+        );
+    }
+    let m = t.lookup(1, 10.5e-3).unwrap().minima[0];
+    assert!(m.ch[CH_SLOPE].atan().abs() >= FLANK_ANGLE_RAD);
+    let slope = wheels().right.eval(m.ch[CH_Y_WHEEL]).slope;
     assert!(
-        close(l0, -full) && close(l1, full) && close(r0, -full),
-        "{:?}",
-        t.range_m(0)
+        (m.ch[CH_SLOPE] - slope).abs() < 1e-8 * slope.abs(),
+        "{} vs {slope}",
+        m.ch[CH_SLOPE]
     );
-    assert!(r1 >= MIN_REACH_M && r1 < full, "right wheel reaches {r1} m");
-    let mut search = ContactSearch::new(&wheels(), &rails(), &o.search).unwrap();
-    let beyond = search.wheel_minima(Side::Right, r1 + o.step_m, MARGIN_M);
-    let e = beyond
-        .expect_err("one step beyond the reach the search fails")
-        .to_string();
-    assert!(e.contains("end of the rail profile"), "{e}");
+    // On the rail's end point: within one resampling step (0.1 mm) of the inclined profile's end.
+    let (lo, hi) = rails().right.rotated(0.025f64.atan()).unwrap().y_range();
+    let y_rail = m.ch[CH_Y_RAIL];
+    assert!(
+        (y_rail - lo).abs().min((y_rail - hi).abs()) < 0.1e-3,
+        "y_rail {y_rail}"
+    );
     let rigid = GeometryTable::build(&wheels(), &rails(), &o).unwrap();
     assert_eq!(rigid.reach_m(), [o.y_max_m; 2]);
 }
 
-/// A search that fails closer to the centre than the smallest reach is an error unless the wheel
-/// is on its flank there, beyond the flangeway clearance (`FLANK_ANGLE_RAD`,
-/// `MIN_FLANK_REACH_M`). The same hollow wheels in a gauge narrowed by 2 mm build, the right
-/// wheel's reach about 1 mm shorter than in the nominal gauge; narrowed by 6 mm (each flange
-/// 3 mm closer) they meet the end of the rail profile before 8 mm, on the flank (82°), and the
-/// table ends there (until the flank criterion this was refused); narrowed by 15 mm the flank
-/// is met inside the clearance and the table is refused.
+/// Narrowing the gauge moves the flank contact toward the centre by half the narrowing on each
+/// wheel (2 mm: 1 mm, 6 mm: 3 mm; the first Y, every 5 µm, where the right wheel's lowest minimum
+/// is on its flank — a rigid-geometry closed form, to one 5 µm sample); narrowed by 15 mm the
+/// centred wheelset is on its flanks already and the table is refused as jammed.
 #[test]
-fn a_failure_inside_the_smallest_reach_is_an_error_off_the_flank() {
+fn a_narrow_gauge_moves_the_flank_contact_and_a_jammed_wheelset_is_refused() {
     let o = TableOptions::default();
     let mat = Material::new(210e9, 0.28).unwrap();
     let gauge = |g: f64| RailPair::uic60(0.025f64.atan(), g).unwrap();
-    let nominal = ElasticTable::build(&wheels(), &rails(), &o, &mat)
-        .unwrap()
-        .range_m(1)
-        .1;
-    let narrower = ElasticTable::build(&wheels(), &gauge(1.433), &o, &mat)
-        .expect("2 mm narrower still reaches 8 mm")
-        .range_m(1)
-        .1;
-    assert!(
-        narrower >= MIN_REACH_M && (nominal - narrower - 1e-3).abs() < 0.5e-3,
-        "reach {narrower} m against {nominal} m in the nominal gauge"
-    );
-    let t = ElasticTable::build(&wheels(), &gauge(1.429), &o, &mat)
-        .expect("6 mm narrower ends on the flank");
-    let reach = t.range_m(1).1;
-    assert!(
-        reach > MIN_FLANK_REACH_M && reach < MIN_REACH_M,
-        "{reach} m"
-    );
-    let lowest = t.lookup(1, reach).unwrap().minima[0];
-    assert!(lowest.ch[CH_SLOPE].atan().abs() >= FLANK_ANGLE_RAD);
+    let onset = |g: f64| {
+        let t = ElasticTable::build(&wheels(), &gauge(g), &o, &mat).unwrap();
+        (0..4000)
+            .map(|i| i as f64 * 5e-6)
+            .find(|&y| {
+                t.lookup(1, y).unwrap().minima[0].ch[CH_SLOPE].atan().abs() >= FLANK_ANGLE_RAD
+            })
+            .expect("a flank contact")
+    };
+    let nominal = onset(1.435);
+    for (g, shift) in [(1.433, 1e-3), (1.429, 3e-3)] {
+        let y = onset(g);
+        assert!(
+            (nominal - y - shift).abs() <= 5.01e-6,
+            "gauge {g}: {y} against {nominal}"
+        );
+    }
     let e = ElasticTable::build(&wheels(), &gauge(1.420), &o, &mat)
-        .expect_err("15 mm narrower is on the flank inside the clearance")
+        .expect_err("15 mm narrower is jammed")
         .to_string();
-    assert!(e.contains("end of the rail profile"), "{e}");
+    assert!(e.contains("jammed"), "{e}");
 }
 
 /// A wheel profile cut short on its field side (`tests/data/cl120_iter18_left.csv` kept up to

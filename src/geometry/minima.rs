@@ -13,6 +13,15 @@
 //! − o_w. The neglected term is ½θ²(ζ² z_r'' + …): ≤ 3 µm for |θ| ≤ 10 mrad on the 13 mm gauge
 //! corner (|ζ| ≤ 35 mm), against penetrations of ~0.1 mm.
 
+//!
+//! **Vertex contacts.** A minimum the scan finds at the end of the rail profile is where the
+//! wheel touches the rail's end point: a worn flange reaching below the modelled head (the
+//! built-in UIC60 ends at its flank tangent point, 14.26 mm below the top; at 1:20 the flank
+//! below is vertical and no wheel flank under 90° touches it except at that point). It is kept as
+//! a contact on that point (`side::rail_vertex`): the wheel point over the rail's end, H there,
+//! and the wheel's slope as the contact's, since a vertex has no tangent of its own. A minimum at
+//! the wheel profile's end is no contact.
+
 use super::ContactSearch;
 use crate::geometry::side::MAX_MINIMA;
 use crate::geometry::{ContactPoint, GeometryError, Side};
@@ -65,7 +74,16 @@ impl ContactSearch {
         let scan = g
             .scan(y_side_m, 0.0, margin_m)
             .ok_or(GeometryError::NoOverlap { y_m, side })?;
-        let low = scan.mins[0];
+        // A minimum at the rail profile's end is a contact on the rail's end point (`rail_vertex`);
+        // one at the wheel profile's end is none.
+        let mut mins = scan.mins;
+        for m in mins[..scan.n].iter_mut() {
+            if let Some(v) = g.rail_vertex(y_side_m, m) {
+                *m = v;
+            }
+        }
+        mins[..scan.n].sort_by(|a, b| a.h.total_cmp(&b.h));
+        let low = mins[0];
         if let Some(which) = low.edge {
             let y_profile_m = if which == "wheel" {
                 low.yp
@@ -99,7 +117,7 @@ impl ContactSearch {
             }; MAX_MINIMA],
         };
         let g = self.side(side);
-        for m in scan.mins[..scan.n]
+        for m in mins[..scan.n]
             .iter()
             .filter(|m| m.edge.is_none() && m.h - low.h <= margin_m)
         {

@@ -286,6 +286,86 @@ impl SideGeom {
         self.r0 + eta * n_s + zeta * c - zr
     }
 
+    /// A gap minimum the scan flagged at the rail profile's end, made exact as a contact on the
+    /// rail's end point (its vertex) at zero roll: the wheel point over the end found by
+    /// bisection between the flagged sample (over the rail) and its neighbour off it, H there,
+    /// and the wheel's own slope as the contact's (a vertex has no tangent: the normal is the
+    /// wheel's). `None` for other minima or where no neighbour lies off the rail.
+    pub(crate) fn rail_vertex(&self, ys: f64, m: &Minimum) -> Option<Minimum> {
+        if m.edge != Some("rail") {
+            return None;
+        }
+        let (w0, w1) = self.wheel.y_range();
+        let inside = m.yp;
+        let outside = if m.edge_lower {
+            (m.yp - self.scan_h).max(w0)
+        } else {
+            (m.yp + self.scan_h).min(w1)
+        };
+        let over = |y: f64| self.h_at(ys, 0.0, 1.0, y).is_finite();
+        if !over(inside) || over(outside) {
+            return None;
+        }
+        let (mut a, mut b) = (inside, outside);
+        for _ in 0..60 {
+            let mid = 0.5 * (a + b);
+            if over(mid) {
+                a = mid;
+            } else {
+                b = mid;
+            }
+        }
+        let yp = a;
+        let h_vertex = self.h_at(ys, 0.0, 1.0, yp);
+        // A tangent minimum just inside the end, between the flagged sample and the next one in,
+        // is the contact where it is lower (the scan saw one local minimum, at the edge): sample
+        // two scan steps inward at 1/16 step and refine the lowest by golden section.
+        let dir = (inside - outside).signum();
+        let n = 32;
+        let dy = 2.0 * self.scan_h / n as f64;
+        let (mut best, mut kb) = (h_vertex, 0usize);
+        for k in 1..=n {
+            let h = self.h_at(ys, 0.0, 1.0, yp + dir * k as f64 * dy);
+            if h < best {
+                (best, kb) = (h, k);
+            }
+        }
+        if kb > 0 && kb < n {
+            let (mut lo, mut hi) = (
+                yp + dir * (kb - 1) as f64 * dy,
+                yp + dir * (kb + 1) as f64 * dy,
+            );
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            let f = |y: f64| self.h_at(ys, 0.0, 1.0, y);
+            for _ in 0..60 {
+                let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+                if f(x1) < f(x2) {
+                    hi = x2;
+                } else {
+                    lo = x1;
+                }
+            }
+            let y = 0.5 * (lo + hi);
+            return Some(self.minimum_at(y, self.point(ys, 0.0, 1.0, y), None, false));
+        }
+        let p = self.point(ys, 0.0, 1.0, yp);
+        let w = self.wheel.eval(yp);
+        let zeta = w.z - self.r0;
+        let eta = self.off_w + yp;
+        Some(Minimum {
+            yp,
+            yr: p[5],
+            u: p[4],
+            h: p[0],
+            // ∂H/∂θ_s at zero roll with the wheel's slope for the common tangent (`side` doc).
+            dh_dtheta: eta + w.slope * zeta,
+            slope: w.slope,
+            dh_dyp: p[1],
+            edge: None,
+            edge_lower: m.edge_lower,
+        })
+    }
+
     fn over_rail(&self, ys: f64, n_s: f64, c: f64, yp: f64) -> bool {
         let zeta = self.wheel_z(yp) - self.r0;
         let yr = ys + (self.off_w + yp) * c - zeta * n_s - self.off_r;

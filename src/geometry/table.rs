@@ -91,20 +91,11 @@ pub struct GeometryTable {
 /// modelled rail head (the built-in UIC60 ends at its 1:20 flank, 14.26 mm below the top).
 pub const MIN_REACH_M: f64 = 8e-3;
 
-/// Contact angle (rad, 55°) from which a wheel is on its flange flank: the elastic contact table
-/// (`wheel_rail::elastic_table`) may also end closer than [`MIN_REACH_M`] where its last row's
-/// lowest gap minimum is this steep (S1002's flank is 70°; on the root the angle climbs from
-/// ≈ 30°). Worn 1:20 flanges meet the end of the rail head, whose 1:20 flank the inclination
-/// makes vertical, from 7.8 mm (the closed loop's 1:20 wheels at 2 486 km); the lateral force
-/// there is at least tan 55° = 1.4 times the wheel load, which no running wheelset passes
-/// without climbing.
+/// Contact angle (rad, 55°) from which a wheel is on its flange flank (S1002's flank is 70°; on
+/// the root the angle climbs from ≈ 30°): a lateral force of at least tan 55° = 1.4 times the
+/// wheel load. An elastic table whose centred row has a wheel this steep is refused as jammed
+/// (`wheel_rail::elastic_table`).
 pub const FLANK_ANGLE_RAD: f64 = 55.0 * std::f64::consts::PI / 180.0;
-
-/// Smallest reach (m) at which a table may end on the flank ([`FLANK_ANGLE_RAD`]): the nominal
-/// flangeway clearance of S1002 wheels (32.5 mm flanges, 1360 mm back to back) in a 1435 mm
-/// gauge, (1435 − 1360 − 2·32.5)/2 = 5 mm. A wheel on its flank closer to the centre is jammed by
-/// a gauge or a flange far out of tolerance: that table is refused as bad input.
-pub const MIN_FLANK_REACH_M: f64 = 5e-3;
 
 /// `wheel L / wheel R on rail L / rail R`, each pair once when both sides are the same.
 fn profile_names(wheels: &WheelsetProfiles, rails: &RailPair) -> String {

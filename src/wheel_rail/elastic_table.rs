@@ -32,11 +32,11 @@
 //! s.d. 114 kN against 28 kN without it). Rows with at most four minima (new profiles) are as
 //! before.
 //!
-//! **Ends.** Rows are swept outward until the wheel leaves its rail; a table may end short of
-//! `geometry::table::MIN_REACH_M` where its last row's lowest minimum is on the flange flank
-//! (worn flanges meet the end of the modelled rail head, whose flank the real rail continues).
-//! Beyond such an end, up to `FLANK_EXTENSION_M`, a lookup continues the rail's flank along its
-//! tangent: the last row's minima lowered by their own slopes (`flank_beyond`).
+//! **Ends.** Rows are swept outward until the wheel leaves its rail (flange tip, the wheel
+//! profile's end); a worn flange that reaches the end of the modelled rail head touches the
+//! rail's end point (`geometry::minima`, vertex contacts), which is a contact, not an end. A
+//! wheelset whose centred row already has a wheel on its flange flank (`FLANK_ANGLE_RAD`) is
+//! jammed between its rails: refused.
 //!
 //! Hertz scaling is exact for fixed curvatures: a, b ∝ N^{1/3}, approach ∝ N^{2/3}; each minimum
 //! stores its patch at N_REF, bounded by the real gap between the profiles as the wear bounds
@@ -67,10 +67,6 @@ pub const MARGIN_M: f64 = 2e-3;
 /// A minimum missing from a neighbouring row rises by this much across the interval (m): twice
 /// the penetration under a 100 kN wheel load, so it is unloaded before the next row.
 const FADE_M: f64 = 0.2e-3;
-/// How far beyond a table that ends on the flange flank a lookup continues along the rail's
-/// flank (m, `ElasticTable::flank_beyond`): on a 76° flank 2 mm of Y is 8 mm of approach, which
-/// no wheel load reaches.
-pub const FLANK_EXTENSION_M: f64 = 2e-3;
 /// The table extends this far beyond the rigid table's ±Y_max (m).
 const EXTRA_RANGE_M: f64 = 6e-3;
 /// Two minima of neighbouring rows are the same minimum if their wheel positions differ less (m).
@@ -195,6 +191,17 @@ pub enum ElasticTableError {
     /// A patch failed.
     #[error("elastic contact table: {0}")]
     Contact(#[from] ContactError),
+    /// The centred wheelset already has a wheel on its flange flank.
+    #[error(
+        "the centred wheelset is jammed between its rails: the {side:?} wheel touches at \
+         {angle_deg:.0}°, on its flange flank (gauge too narrow or flanges too thick)"
+    )]
+    Jammed {
+        /// The wheel.
+        side: Side,
+        /// Its contact angle at Y = 0 (degrees).
+        angle_deg: f64,
+    },
 }
 
 fn row_of(
@@ -312,15 +319,6 @@ fn set_slopes(rows: &mut [Row], step_m: f64) {
     }
 }
 
-/// Whether a wheel's rows may end before `reach_m` (`geometry::table`): the reach is beyond
-/// `MIN_REACH_M`, or beyond `MIN_FLANK_REACH_M` with the last row's lowest minimum on the
-/// flange flank (`FLANK_ANGLE_RAD`).
-fn may_end(reach_m: f64, last: Option<&Row>) -> bool {
-    use crate::geometry::table::{MIN_FLANK_REACH_M, MIN_REACH_M};
-    let on_flank = |r: &Row| r.n > 0 && r.ch[0][CH_SLOPE].atan().abs() >= FLANK_ANGLE_RAD;
-    reach_m > MIN_REACH_M || (reach_m > MIN_FLANK_REACH_M && last.is_some_and(on_flank))
-}
-
 /// Hermite basis (h00, h10, h01, h11) at w and its derivative with respect to w.
 fn hermite(w: f64) -> ([f64; 4], [f64; 4]) {
     let (w2, w3) = (w * w, w * w * w);
@@ -377,9 +375,8 @@ impl ElasticTable {
                         }
                         // Beyond the smallest reach of a contact table the wheel may leave
                         // its rail — or a worn flange reach below the modelled rail head: the
-                        // table ends there, as the rigid table does (`MIN_REACH_M`, or the
-                        // last row on the flange flank: `FLANK_ANGLE_RAD`).
-                        Err(_) if k > 1 && may_end(k as f64 * step, out.last()) => break,
+                        // table ends there, as the rigid table does (`MIN_REACH_M`).
+                        Err(_) if k as f64 * step > crate::geometry::table::MIN_REACH_M => break,
                         Err(e) => return Err(e.into()),
                     }
                 }
@@ -389,6 +386,17 @@ impl ElasticTable {
             rows.extend(up);
             set_slopes(&mut rows, step);
             sides.push(SideRows { y0_m, rows });
+        }
+        // A wheel on its flank at Y = 0: the wheelset is jammed between its rails.
+        for (side, rows) in [Side::Left, Side::Right].into_iter().zip(&sides) {
+            let centre = &rows.rows[(-rows.y0_m / step).round() as usize];
+            let angle = centre.ch[0][CH_SLOPE].atan().abs();
+            if centre.n > 0 && angle >= FLANK_ANGLE_RAD {
+                return Err(ElasticTableError::Jammed {
+                    side,
+                    angle_deg: angle.to_degrees(),
+                });
+            }
         }
         let right = sides.pop().expect("two sides");
         let left = sides.pop().expect("two sides");
@@ -431,7 +439,7 @@ impl ElasticTable {
         let last = s.rows.len() - 1;
         let t = (y_side_m - s.y0_m) / self.step_m;
         if !(t >= 0.0 && t <= last as f64) {
-            return t > last as f64 && self.flank_beyond(s, (t - last as f64) * self.step_m, out);
+            return false;
         }
         let i = (t.floor() as usize).min(last - 1);
         let w = t - i as f64;
@@ -499,32 +507,6 @@ impl ElasticTable {
             };
         }
         out.n = n;
-        true
-    }
-}
-
-impl ElasticTable {
-    /// Beyond the table's far end by `dy_m` (≤ `FLANK_EXTENSION_M`) where its last row's lowest
-    /// minimum is on the flange flank (`FLANK_ANGLE_RAD`: the table ended where the worn flange
-    /// met the end of the modelled rail head): the rail's flank goes on along its tangent, so the
-    /// last row's minima are kept, each lowered by its own slope, H − z_r'·dy (dH/dY = −z_r', the
-    /// envelope theorem), their geometry frozen. `false` (off the rail) otherwise.
-    fn flank_beyond(&self, s: &SideRows, dy_m: f64, out: &mut TableWheel) -> bool {
-        let r = &s.rows[s.rows.len() - 1];
-        let on_flank = r.n > 0 && r.ch[0][CH_SLOPE].atan().abs() >= FLANK_ANGLE_RAD;
-        if !(on_flank && dy_m <= FLANK_EXTENSION_M) {
-            return false;
-        }
-        for k in 0..r.n {
-            let mut ch = r.ch[k];
-            ch[CH_H] -= ch[CH_SLOPE] * dy_m;
-            out.minima[k] = TableMinimum {
-                ch,
-                dh_dy: -ch[CH_SLOPE],
-            };
-        }
-        out.n = r.n;
-        out.minima[..r.n].sort_by(|a, b| a.ch[CH_H].total_cmp(&b.ch[CH_H]));
         true
     }
 }
