@@ -6,21 +6,16 @@
 //! is a contact — on the rail's end point, or on the tangent point just inside it that the scan
 //! stepped over (`geometry::minima`, vertex contacts) — and the table goes on.
 
-use std::path::Path;
+mod common;
+
 use wheelwear::contact::material::Material;
 use wheelwear::geometry::table::FLANK_ANGLE_RAD;
-use wheelwear::geometry::{RailPair, TableOptions, WheelsetProfiles};
-use wheelwear::profile::{Profile, ProfileKind};
+use wheelwear::geometry::{RailPair, TableOptions};
 use wheelwear::wheel_rail::elastic::{RelativePose, place};
 use wheelwear::wheel_rail::elastic_table::{CH_H, CH_SLOPE, ElasticTable};
 
 fn table() -> ElasticTable {
-    let read = |side: &str| {
-        let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join(format!("tests/data/y25_3642km_ws1_{side}.csv"));
-        Profile::builtin_or_file(&p.to_string_lossy(), ProfileKind::Wheel).unwrap()
-    };
-    let w = WheelsetProfiles::new(read("left"), read("right"), 1.360, 0.46).unwrap();
+    let w = common::worn_wheels("y25_3642km_ws1");
     let rails = RailPair::uic60(0.025f64.atan(), 1.435).unwrap();
     ElasticTable::build(&w, &rails, &TableOptions::default(), &Material::default()).unwrap()
 }
@@ -30,9 +25,7 @@ fn table() -> ElasticTable {
 #[test]
 fn the_worn_flange_table_goes_on_past_the_rail_heads_end() {
     let t = table();
-    let o = TableOptions::default();
-    let (_, hi) = t.range_m(1);
-    assert!((hi - (o.y_max_m + 6e-3)).abs() < 1e-9, "ends at {hi} m");
+    common::assert_whole_range(&t);
     for i in 0..=36 {
         let y = 7.2e-3 + i as f64 * 0.05e-3;
         let m = t.lookup(1, y).unwrap().minima[0];

@@ -8,7 +8,8 @@
 //! there before it takes the end point itself as the contact (a vertex contact, as on the hollow
 //! wheels of `geometry_hollow_reach.rs`).
 
-use std::path::Path;
+mod common;
+
 use wheelwear::contact::material::Material;
 use wheelwear::geometry::table::FLANK_ANGLE_RAD;
 use wheelwear::geometry::{GeometryTable, RailPair, TableOptions, WheelsetProfiles};
@@ -16,18 +17,12 @@ use wheelwear::profile::{Profile, ProfileKind};
 use wheelwear::wheel_rail::elastic_table::{CH_H, CH_SLOPE, CH_Y_WHEEL, ElasticTable};
 
 fn wheels(worn: bool) -> WheelsetProfiles {
-    let read = |side: &str| {
-        let name = if worn {
-            Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join(format!("tests/data/cl120_2486km_{side}.csv"))
-                .to_string_lossy()
-                .into_owned()
-        } else {
-            "s1002".into()
-        };
-        Profile::builtin_or_file(&name, ProfileKind::Wheel).unwrap()
-    };
-    WheelsetProfiles::new(read("left"), read("right"), 1.360, 0.46).unwrap()
+    if worn {
+        common::worn_wheels("cl120_2486km")
+    } else {
+        let s1002 = || Profile::builtin_or_file("s1002", ProfileKind::Wheel).unwrap();
+        WheelsetProfiles::new(s1002(), s1002(), 1.360, 0.46).unwrap()
+    }
 }
 
 fn rails() -> RailPair {
@@ -38,23 +33,16 @@ fn rails() -> RailPair {
 /// stopped at, the left wheel's lowest minimum is the tangent point just inside the rail's end
 /// that the scan stepped over: it continues its neighbours (the wheel point within 0.1 mm of
 /// the mean of the rows at 7.75 and 7.85 mm, the contact angle within 1°), on the flank, with
-/// the contact angle the wheel's slope (a tangent point, to the interpolation between rows:
-/// 1e-4 relative). Across the hand-over,
-/// sampled every 1 µm, the lowest height moves no faster than the steeper of the two samples'
-/// own derivatives dH/dY (5 % + 0.01 for the change between samples): no jump.
+/// the contact angle the wheel's slope (a tangent point, to the golden-section search that finds
+/// it: 1e-4 relative). Across the hand-over, sampled every 1 µm, the lowest height moves no
+/// faster than the steeper of the two samples' own derivatives dH/dY (5 % + 0.01 for the change
+/// between samples): no jump.
 #[test]
 fn a_worn_1_20_flange_at_the_end_of_the_rail_head_keeps_its_contact() {
     let o = TableOptions::default();
     let t = ElasticTable::build(&wheels(true), &rails(), &o, &Material::default())
         .expect("the table builds");
-    let full = o.y_max_m + 6e-3;
-    for side in 0..2 {
-        let (a, b) = t.range_m(side);
-        assert!(
-            (a + full).abs() < 1e-9 && (b - full).abs() < 1e-9,
-            "{a} .. {b}"
-        );
-    }
+    common::assert_whole_range(&t);
     let at = |y: f64| t.lookup(0, y).unwrap().minima[0];
     let (m, before, after) = (at(7.8e-3), at(7.75e-3), at(7.85e-3));
     let mid = 0.5 * (before.ch[CH_Y_WHEEL] + after.ch[CH_Y_WHEEL]);

@@ -10,6 +10,8 @@
 //! can get there; then the table ended at the last solved row; now the row is a contact on the
 //! rail's end point (`geometry::minima`, vertex contacts).
 
+mod common;
+
 use std::path::Path;
 use wheelwear::contact::material::Material;
 use wheelwear::geometry::table::{FLANK_ANGLE_RAD, MIN_REACH_M};
@@ -18,12 +20,7 @@ use wheelwear::profile::{Profile, ProfileKind};
 use wheelwear::wheel_rail::elastic_table::{CH_SLOPE, CH_Y_RAIL, CH_Y_WHEEL, ElasticTable};
 
 fn wheels() -> WheelsetProfiles {
-    let read = |side: &str| {
-        let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join(format!("tests/data/hollow_36528km_{side}.csv"));
-        Profile::builtin_or_file(&p.to_string_lossy(), ProfileKind::Wheel).unwrap()
-    };
-    WheelsetProfiles::new(read("left"), read("right"), 1.360, 0.46).unwrap()
+    common::worn_wheels("hollow_36528km")
 }
 
 fn rails() -> RailPair {
@@ -41,14 +38,7 @@ fn a_table_on_hollow_wheels_touches_the_end_of_the_rail_head() {
     let o = TableOptions::default();
     let mat = Material::new(210e9, 0.28).unwrap();
     let t = ElasticTable::build(&wheels(), &rails(), &o, &mat).expect("the table builds");
-    let full = o.y_max_m + 6e-3;
-    for side in 0..2 {
-        let (a, b) = t.range_m(side);
-        assert!(
-            (a + full).abs() < 1e-9 && (b - full).abs() < 1e-9,
-            "{a} .. {b}"
-        );
-    }
+    common::assert_whole_range(&t);
     let m = t.lookup(1, 10.5e-3).unwrap().minima[0];
     assert!(m.ch[CH_SLOPE].atan().abs() >= FLANK_ANGLE_RAD);
     let slope = wheels().right.eval(m.ch[CH_Y_WHEEL]).slope;

@@ -70,3 +70,28 @@ pub fn one_lap_row(sc: Scenario, start_m: f64) -> wheelwear::longterm::Evolution
 pub fn one_lap_fallback(sc: Scenario, start_m: f64) -> Option<String> {
     one_lap_row(sc, start_m).dynamics_fallback
 }
+
+/// The wheelset of the profiles `tests/data/{stem}_left.csv` / `_right.csv` (1360 mm back to
+/// back, r0 = 0.46 m).
+#[allow(dead_code)] // not every test binary that includes `common` uses it
+pub fn worn_wheels(stem: &str) -> wheelwear::geometry::WheelsetProfiles {
+    use wheelwear::profile::{Profile, ProfileKind};
+    let read = |side: &str| {
+        let p = root().join(format!("tests/data/{stem}_{side}.csv"));
+        Profile::builtin_or_file(&p.to_string_lossy(), ProfileKind::Wheel).unwrap()
+    };
+    wheelwear::geometry::WheelsetProfiles::new(read("left"), read("right"), 1.360, 0.46).unwrap()
+}
+
+/// Asserts that both wheels of an elastic table reach its whole range, ±(Y_max + 6 mm).
+#[allow(dead_code)] // not every test binary that includes `common` uses it
+pub fn assert_whole_range(t: &wheelwear::wheel_rail::elastic_table::ElasticTable) {
+    let full = TableOptions::default().y_max_m + 6e-3;
+    for side in 0..2 {
+        let (a, b) = t.range_m(side);
+        assert!(
+            (a + full).abs() < 1e-9 && (b - full).abs() < 1e-9,
+            "wheel {side}: {a} .. {b} m"
+        );
+    }
+}
