@@ -23,14 +23,18 @@ fn main() -> anyhow::Result<()> {
         ..Settings::default()
     };
     let base = RunState::load(&dir)?;
-    let mut laps = Vec::new();
-    for start in [0.0, 1e-9, 1e-6, 1e-4] {
+    // The checkpoint's run, continued past its end, with `edit` applied to its state.
+    let resume = |edit: &dyn Fn(&mut RunState)| -> anyhow::Result<WearRun> {
         let sc = settings.scenario(&mut |w| eprintln!("warning: {w}"))?;
         let mut st = base.clone();
         st.options.distance_m *= 2.0;
-        st.options.initial_lateral_m = start;
         st.last_wear_per_lap_m = None;
-        let mut run = WearRun::resume(sc, st)?;
+        edit(&mut st);
+        Ok(WearRun::resume(sc, st)?)
+    };
+    let mut laps = Vec::new();
+    for start in [0.0, 1e-9, 1e-6, 1e-4] {
+        let mut run = resume(&|st| st.options.initial_lateral_m = start)?;
         let row = run.step(&mut |_| {})?.clone();
         let w = run
             .state()
@@ -48,16 +52,13 @@ fn main() -> anyhow::Result<()> {
     }
     // Consecutive updates at a fixed depth step, the control off: how the change scales.
     for step_mm in [0.0125, 0.003, 0.0008, 0.0002] {
-        let sc = settings.scenario(&mut |w| eprintln!("warning: {w}"))?;
-        let mut st = base.clone();
-        st.options.distance_m *= 2.0;
-        st.options.max_wear_change = None;
-        st.options.step = wheelwear::longterm::Step::MaxDepth {
-            max_depth_step_m: step_mm * 1e-3,
-        };
-        st.step_scale = 1.0;
-        st.last_wear_per_lap_m = None;
-        let mut run = WearRun::resume(sc, st)?;
+        let mut run = resume(&|st| {
+            st.options.max_wear_change = None;
+            st.options.step = wheelwear::longterm::Step::MaxDepth {
+                max_depth_step_m: step_mm * 1e-3,
+            };
+            st.step_scale = 1.0;
+        })?;
         let mut line = format!("step {step_mm} mm: changes");
         for u in 0..4 {
             let row = run.step(&mut |_| {})?;

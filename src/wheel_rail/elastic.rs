@@ -119,10 +119,7 @@ pub struct PlaceScratch {
 
 impl Default for PlaceScratch {
     fn default() -> Self {
-        let minimum = TableMinimum {
-            ch: [0.0; super::elastic_table::NCH],
-            dh_dy: 0.0,
-        };
+        let minimum = TableMinimum::ZERO;
         Self {
             minima: TableWheel {
                 n: 0,

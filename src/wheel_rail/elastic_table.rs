@@ -115,6 +115,12 @@ pub struct TableMinimum {
 }
 
 impl TableMinimum {
+    /// All channels zero (storage before a lookup fills it).
+    pub const ZERO: Self = Self {
+        ch: [0.0; NCH],
+        dh_dy: 0.0,
+    };
+
     /// Hertz constant K in N = K δ^{3/2} (N/m^{3/2}).
     pub fn hertz_constant(&self) -> f64 {
         let d = self.ch[CH_APPROACH].exp();
@@ -391,6 +397,7 @@ impl ElasticTable {
         for (side, rows) in [Side::Left, Side::Right].into_iter().zip(&sides) {
             let centre = &rows.rows[(-rows.y0_m / step).round() as usize];
             let angle = centre.ch[0][CH_SLOPE].atan().abs();
+            // Rows keep their minima lowest first: ch[0] is the centred wheel's contact.
             if centre.n > 0 && angle >= FLANK_ANGLE_RAD {
                 return Err(ElasticTableError::Jammed {
                     side,
@@ -424,10 +431,7 @@ impl ElasticTable {
     pub fn lookup(&self, side: usize, y_side_m: f64) -> Option<TableWheel> {
         let mut out = TableWheel {
             n: 0,
-            minima: [TableMinimum {
-                ch: [0.0; NCH],
-                dh_dy: 0.0,
-            }; MAX_PATCHES],
+            minima: [TableMinimum::ZERO; MAX_PATCHES],
         };
         self.lookup_into(side, y_side_m, &mut out).then_some(out)
     }
@@ -458,19 +462,16 @@ impl ElasticTable {
                 Some(jb) => {
                     used_b[jb] = true;
                     let (cb, ma, mb) = (&rb.ch[jb], &ra.slopes[ja], &rb.slopes[jb]);
-                    hb[0] * ca[CH_H]
-                        + hb[1] * h * ma[CH_H]
-                        + hb[2] * cb[CH_H]
-                        + hb[3] * h * mb[CH_H]
+                    blend(&hb, h, (ca, ma), (cb, mb), CH_H)
                 }
-                None => ca[CH_H] + FADE_M * w,
+                None => faded(ca[CH_H], w),
             };
             cand[k] = (h_k, ja);
             k += 1;
         }
         for jb in 0..rb.n {
             if !used_b[jb] {
-                cand[k] = (rb.ch[jb][CH_H] + FADE_M * (1.0 - w), MAX_PATCHES + jb);
+                cand[k] = (faded(rb.ch[jb][CH_H], 1.0 - w), MAX_PATCHES + jb);
                 k += 1;
             }
         }
@@ -486,17 +487,8 @@ impl ElasticTable {
                     Some(jb) => {
                         let (cb, ma, mb) = (&rb.ch[jb], &ra.slopes[ja], &rb.slopes[jb]);
                         TableMinimum {
-                            ch: std::array::from_fn(|q| {
-                                hb[0] * ca[q]
-                                    + hb[1] * h * ma[q]
-                                    + hb[2] * cb[q]
-                                    + hb[3] * h * mb[q]
-                            }),
-                            dh_dy: (dhb[0] * ca[CH_H]
-                                + dhb[1] * h * ma[CH_H]
-                                + dhb[2] * cb[CH_H]
-                                + dhb[3] * h * mb[CH_H])
-                                / h,
+                            ch: std::array::from_fn(|q| blend(&hb, h, (ca, ma), (cb, mb), q)),
+                            dh_dy: blend(&dhb, h, (ca, ma), (cb, mb), CH_H) / h,
                         }
                     }
                     None => fade(ca, w, -ca[CH_SLOPE], FADE_M / h),
@@ -511,11 +503,28 @@ impl ElasticTable {
     }
 }
 
+/// Cubic Hermite blend of channel `q` between rows a and b (values, slopes per m) with basis
+/// `b` (`hermite`'s values, or its derivatives) over a row step `h`.
+fn blend(
+    b: &[f64; 4],
+    h: f64,
+    (ca, ma): (&[f64; NCH], &[f64; NCH]),
+    (cb, mb): (&[f64; NCH], &[f64; NCH]),
+    q: usize,
+) -> f64 {
+    b[0] * ca[q] + b[1] * h * ma[q] + b[2] * cb[q] + b[3] * h * mb[q]
+}
+
+/// The height of a minimum missing from the neighbouring row, `w` of the way toward it.
+fn faded(h_m: f64, w: f64) -> f64 {
+    h_m + FADE_M * w
+}
+
 /// A minimum of one row only, `w` of the way toward the row that lacks it: it rises by FADE_M·w.
 /// `dh_dy` is its own slope plus the fade's rate (`fade_rate`, per m of Y).
 fn fade(c: &[f64; NCH], w: f64, own_dh_dy: f64, fade_rate: f64) -> TableMinimum {
     let mut ch = *c;
-    ch[CH_H] += FADE_M * w;
+    ch[CH_H] = faded(ch[CH_H], w);
     TableMinimum {
         ch,
         dh_dy: own_dh_dy + fade_rate,
